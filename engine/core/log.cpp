@@ -1,0 +1,20 @@
+#include "core/log.h"
+
+#include <atomic>
+#include <cstdio>
+
+namespace sl::log {
+
+namespace {
+std::atomic<Level> gLevel{Level::Warning};
+} // namespace
+
+void setLevel(Level level) { gLevel = level; }
+Level level() { return gLevel; }
+
+void write(Level level, std::string_view message) {
+  static const char *const kPrefix[] = {"debug: ", "", "warning: ", "error: "};
+  std::fprintf(stderr, "%s%.*s\n", kPrefix[int(level)], int(message.size()), message.data());
+}
+
+} // namespace sl::log

@@ -1,0 +1,38 @@
+#pragma once
+// The reflection model of shaders/include/shadelab/lighting.h, compiled as C++ for the CPU
+// references: sl::shading::shadeLights (float, the same arithmetic the shaders do) and
+// sl::shadingd::shadeLights (double, for the exact reference).
+#include <glm/glm.hpp>
+
+#include "shading/shared_types.h"
+
+#define SL_FN inline
+#define SL_LIGHTS_PARAMS , const GpuFrame &frame
+#define SL_LIGHT(i) frame.lights[i]
+#define SL_NUM_AMBIENT frame.lightCounts.x
+#define SL_NUM_DIRECTIONAL frame.lightCounts.y
+#define SL_NUM_POINT frame.lightCounts.z
+#define SL_NUM_SPOT frame.lightCounts.w
+
+namespace sl::shading {
+using namespace sl::gpu;
+using real = float;
+using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
+#include "shadelab/lighting.h"
+} // namespace sl::shading
+
+#undef SHADELAB_LIGHTING_H
+namespace sl::shadingd {
+using namespace sl::gpud;
+using real = double;
+using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
+#include "shadelab/lighting.h"
+} // namespace sl::shadingd
+
+#undef SL_FN
+#undef SL_LIGHTS_PARAMS
+#undef SL_LIGHT
+#undef SL_NUM_AMBIENT
+#undef SL_NUM_DIRECTIONAL
+#undef SL_NUM_POINT
+#undef SL_NUM_SPOT

@@ -1,0 +1,49 @@
+#pragma once
+// The GPU layouts and constants of shaders/include/shadelab/{config,gpu_types}.h, seen from C++.
+// Those headers are written in the common subset of GLSL and C++; here they are compiled with
+// GLM types, once in float (sl::gpu: what is uploaded) and once in double (sl::gpud: what the
+// double-precision reference evaluates).
+#include <cstddef>
+#include <cstdint>
+#include <glm/glm.hpp>
+
+namespace sl::gpu {
+using uint = std::uint32_t;
+using vec2 = glm::vec2;
+using vec3 = glm::vec3;
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+#include "shadelab/config.h"
+#include "shadelab/gpu_types.h"
+} // namespace sl::gpu
+
+// The same headers again, in double precision. Their include guards are reset so that the
+// second inclusion, into another namespace, expands.
+#undef SHADELAB_CONFIG_H
+#undef SHADELAB_GPU_TYPES_H
+namespace sl::gpud {
+using uint = std::uint32_t;
+using vec2 = glm::dvec2;
+using vec3 = glm::dvec3;
+using vec4 = glm::dvec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::dmat4;
+#include "shadelab/config.h"
+#include "shadelab/gpu_types.h"
+} // namespace sl::gpud
+
+namespace sl::gpu {
+// std140/std430 layouts as glslang computes them (tests/test_layout.cpp compares with its
+// reflection). Every member is a vec4, uvec4 or mat4, so C++ adds no padding.
+static_assert(sizeof(GpuLight) == 96);
+static_assert(offsetof(GpuLight, attenuation) == 80);
+static_assert(sizeof(GpuMaterial) == 48);
+static_assert(sizeof(GpuObject) == 192);
+static_assert(offsetof(GpuObject, material) == 128);
+static_assert(offsetof(GpuObject, offsets) == 176);
+static_assert(sizeof(GpuFace) == 32);
+static_assert(offsetof(GpuFrame, lights) == 96);
+static_assert(sizeof(GpuFrame) == 96 + 96 * kMaxLights);
+static_assert(sizeof(GpuFrame) <= 65536, "must fit lavapipe's maxUniformBufferRange");
+} // namespace sl::gpu

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package shadelab needs to build, run and test. Idempotent: apt skips what
+# is already there. Run as root or with sudo available.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config
+  # Vulkan: headers, loader, the CPU driver (lavapipe), validation layers, vulkaninfo
+  libvulkan-dev libvulkan1 mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
+  # shaders: glslangValidator (build-time compile), glslang as a library, spirv-val
+  glslang-tools glslang-dev spirv-tools
+  # maths, windowing, assets, images
+  libglm-dev libglfw3-dev libtinygltf-dev libopenimageio-dev openimageio-tools
+  # small libraries we use instead of writing our own
+  nlohmann-json3-dev libcli11-dev libfmt-dev
+  # tests and window tests
+  libgtest-dev xvfb xauth
+  # plots for the benchmark reports
+  python3 python3-matplotlib python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

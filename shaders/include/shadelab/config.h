@@ -1,0 +1,37 @@
+#ifndef SHADELAB_CONFIG_H
+#define SHADELAB_CONFIG_H
+// Constants shared by GLSL and C++. This file is written in the common subset of both languages:
+// C++ includes it inside namespace sl::gpu (engine/shading/shared_types.h), where `uint` is
+// std::uint32_t. Change a value here and both sides follow; nothing else repeats these numbers.
+
+// Size of the light array in the frame uniform block. Lights are stored sorted by type
+// (ambient, directional, point, spot); the count of each type is a specialization constant.
+const uint kMaxLights = 128u;
+
+// Light types, as stored in the scene model and in GpuLight (not read by shaders: each type has
+// its own loop, bounded by a specialization constant).
+const uint kLightAmbient = 0u;
+const uint kLightDirectional = 1u;
+const uint kLightPoint = 2u;
+const uint kLightSpot = 3u;
+
+// Specular models (GpuMaterial.diffuse.w).
+const uint kSpecularPhong = 0u; // (r·o)^α with r = 2n(l·n) − l
+const uint kSpecularBlinn = 1u; // (n·h)^α with h = normalize(l + o)
+
+// Descriptor set 0 bindings.
+const int kBindingFrame = 0;   // uniform GpuFrame: camera and the light array
+const int kBindingObjects = 1; // storage GpuObject[]: transforms and materials
+const int kBindingFaces = 2;   // storage GpuFace[]: object-space centroid and normal per triangle
+const int kBindingFaceColors = 3; // storage vec4[]: flat shading's colour per triangle
+
+// Specialization constant ids.
+const int kSpecNumAmbient = 0;
+const int kSpecNumDirectional = 1;
+const int kSpecNumPoint = 2;
+const int kSpecNumSpot = 3;
+
+// Workgroup size of the flat-shading compute pass (one invocation per triangle).
+const uint kFlatWorkgroupSize = 64u;
+
+#endif

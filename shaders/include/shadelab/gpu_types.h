@@ -1,0 +1,45 @@
+#ifndef SHADELAB_GPU_TYPES_H
+#define SHADELAB_GPU_TYPES_H
+// GPU data layouts, written once for GLSL and C++. Every struct is made of vec4/mat4/uvec4 so that
+// std140 and std430 give the same offsets as C++; scalars are packed into .w. C++ includes this
+// inside a namespace that aliases vec4/mat4/uvec4 to GLM (engine/shading/shared_types.h checks
+// sizes and offsets with static_assert; tests/test_layout.cpp checks them against glslang).
+// All positions and directions are in world space unless stated.
+
+struct GpuLight {
+  vec4 position;    // xyz: position (point, spot); w: unused
+  vec4 direction;   // xyz: unit direction the light travels (directional, spot); w: cos(cutoff) (spot)
+  vec4 ambient;     // rgb: Ia; w: spot exponent e (cos^e falloff inside the cone; 0 = none)
+  vec4 diffuse;     // rgb: Id
+  vec4 specular;    // rgb: Is
+  vec4 attenuation; // xyz: a, b, c of f = 1/(a + b·d + c·d²) (point, spot); w: unused
+};
+
+struct GpuMaterial {
+  vec4 ambient;  // rgb: ka; w: shininess α
+  vec4 diffuse;  // rgb: kd; w: specular model (kSpecularPhong or kSpecularBlinn, as a float)
+  vec4 specular; // rgb: ks; w: unused
+};
+
+struct GpuObject {
+  mat4 model;        // object -> world
+  mat4 normalMatrix; // inverse-transpose of model's upper 3×3, in the upper 3×3; the rest identity
+  GpuMaterial material;
+  uvec4 offsets;     // x: first face in the face buffers; y: face count; zw: unused
+};
+
+// One triangle for flat shading, in object space; computed on the CPU so that the result does not
+// depend on the order of the triangle's vertices (engine/scene/mesh.h, computeFaces).
+struct GpuFace {
+  vec4 centroid; // xyz: centroid; w: unused
+  vec4 normal;   // xyz: unit face normal (winding-oriented); w: unused
+};
+
+struct GpuFrame {
+  mat4 viewProj;   // world -> Vulkan clip space (y down, depth 0..1)
+  vec4 eye;        // xyz: camera position
+  uvec4 lightCounts; // ambient, directional, point, spot: informative; shaders use spec constants
+  GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot
+};
+
+#endif

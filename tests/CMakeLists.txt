@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# shadelab_test(NAME LIBS... SOURCES...) — one GoogleTest executable; each TEST becomes a CTest test.
+function(shadelab_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SHADELAB_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    SHADELAB_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "SHADELAB_TEST_OUTPUT_DIR=${CMAKE_BINARY_DIR}/test-output")
+endfunction()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_loader.cpp)
+  shadelab_test(test_scene_loader LIBS shadelab_scene SOURCES test_scene_loader.cpp)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_primitives.cpp)
+  shadelab_test(test_primitives LIBS shadelab_scene SOURCES test_primitives.cpp)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_raster_reference.cpp)
+  shadelab_test(test_raster_reference LIBS shadelab_reference SOURCES test_raster_reference.cpp)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/gpu.cmake)
+endif()

@@ -5,7 +5,8 @@ add_library(shadelab_scene STATIC
   scene/scene_loader.cpp
   scene/mesh.cpp
   scene/primitives.cpp
-  scene/transform.cpp)
+  scene/transform.cpp
+  shading/pack.cpp)
 target_include_directories(shadelab_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${PROJECT_SOURCE_DIR}/shaders/include)
 target_link_libraries(shadelab_scene PUBLIC glm::glm fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
@@ -21,7 +22,7 @@ target_link_libraries(shadelab_image PUBLIC shadelab_scene PRIVATE PkgConfig::OI
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/context.cpp)
   file(GLOB SHADELAB_GPU_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
   add_library(shadelab_gpu STATIC ${SHADELAB_GPU_SOURCES})
-  target_link_libraries(shadelab_gpu PUBLIC shadelab_scene Vulkan::Vulkan)
+  target_link_libraries(shadelab_gpu PUBLIC shadelab_scene shadelab_image Vulkan::Vulkan)
 
   file(GLOB SHADELAB_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
   add_library(shadelab_render STATIC ${SHADELAB_RENDER_SOURCES})

@@ -1,7 +1,8 @@
 #pragma once
 // The reflection model of shaders/include/shadelab/lighting.h, compiled as C++ for the CPU
 // references: sl::shading::shadeLights (float, the same arithmetic the shaders do) and
-// sl::shadingd::shadeLights (double, for the exact reference).
+// sl::shadingd::shadeLights (double, for the exact reference). Also the shared object-to-world
+// helpers of shaders/include/shadelab/surface.h.
 #include <glm/glm.hpp>
 
 #include "shading/shared_types.h"
@@ -19,14 +20,17 @@ using namespace sl::gpu;
 using real = float;
 using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
 #include "shadelab/lighting.h"
+#include "shadelab/surface.h"
 } // namespace sl::shading
 
 #undef SHADELAB_LIGHTING_H
+#undef SHADELAB_SURFACE_H
 namespace sl::shadingd {
 using namespace sl::gpud;
 using real = double;
 using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
 #include "shadelab/lighting.h"
+#include "shadelab/surface.h"
 } // namespace sl::shadingd
 
 #undef SL_FN

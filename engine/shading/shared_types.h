@@ -13,6 +13,7 @@ using vec2 = glm::vec2;
 using vec3 = glm::vec3;
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
+using mat3 = glm::mat3;
 using mat4 = glm::mat4;
 #include "shadelab/config.h"
 #include "shadelab/gpu_types.h"
@@ -28,6 +29,7 @@ using vec2 = glm::dvec2;
 using vec3 = glm::dvec3;
 using vec4 = glm::dvec4;
 using uvec4 = glm::uvec4;
+using mat3 = glm::dmat3;
 using mat4 = glm::dmat4;
 #include "shadelab/config.h"
 #include "shadelab/gpu_types.h"

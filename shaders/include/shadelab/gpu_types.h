@@ -31,7 +31,7 @@ struct GpuObject {
 // One triangle for flat shading, in object space; computed on the CPU so that the result does not
 // depend on the order of the triangle's vertices (engine/scene/mesh.h, computeFaces).
 struct GpuFace {
-  vec4 centroid; // xyz: centroid; w: unused
+  vec4 center; // xyz: the centroid ("centroid" is a GLSL keyword); w: unused
   vec4 normal;   // xyz: unit face normal (winding-oriented); w: unused
 };
 

@@ -1,0 +1,140 @@
+// shadelab render SCENE -o OUT: one offscreen render written through OpenImageIO.
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "apps/shadelab/commands.h"
+#include "image/image_io.h"
+#include "render/render_frame.h"
+#include "scene/scene_loader.h"
+
+namespace sl::app {
+
+namespace {
+
+struct RenderOptions {
+  std::string scene;
+  std::string output;
+  std::string shading;
+  std::string size;
+  bool linear = false;
+  int frames = 0;
+  DeviceOptions device;
+};
+
+Result<VkExtent2D> parseSize(const std::string &text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
+  if (w < 1 || h < 1 || w > 16384 || h > 16384)
+    return Error{fmt::format("--size: {}x{} is outside 1..16384 in each dimension", w, h)};
+  return VkExtent2D{w, h};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Everything the render owns on the GPU, torn down in one place in reverse order.
+struct Session {
+  GpuContext context;
+  Renderer renderer;
+  GpuScene gpuScene;
+  OffscreenTarget target;
+  ~Session() {
+    if (renderer.context) {
+      destroyOffscreenTarget(context, target);
+      destroyGpuScene(renderer, gpuScene);
+      destroyRenderer(renderer);
+    }
+    destroyContext(context);
+  }
+};
+
+int runRender(const RenderOptions &o) {
+  Result<Scene> loaded = loadSceneFile(o.scene);
+  if (!loaded) return fail(loaded.error().message);
+  Scene &scene = *loaded;
+  std::optional<ShadingMethod> shading;
+  if (!o.shading.empty()) {
+    shading = parseShadingMethod(o.shading);
+    if (!shading) return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
+  }
+  if (!o.size.empty()) {
+    Result<VkExtent2D> size = parseSize(o.size);
+    if (!size) return fail(size.error().message);
+    scene.output.width = size->width;
+    scene.output.height = size->height;
+  }
+  if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
+
+  Session s;
+  Result<GpuContext> context = createContext({.validation = o.device.validation, .device = o.device.device});
+  if (!context) return fail(context.error().message);
+  s.context = std::move(*context);
+  const std::uint32_t maxDim = s.context.properties.limits.maxImageDimension2D;
+  if (scene.output.width > maxDim || scene.output.height > maxDim)
+    return fail(fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
+                            scene.output.width, scene.output.height, maxDim));
+  Result<Renderer> renderer = createRenderer(s.context);
+  if (!renderer) return fail(renderer.error().message);
+  s.renderer = std::move(*renderer);
+  s.gpuScene = uploadScene(s.renderer, scene);
+  const bool floatOutput = isFloatImageFormat(o.output);
+  const ColorFormat format = floatOutput ? ColorFormat::Float32 : o.linear ? ColorFormat::Unorm8 : ColorFormat::Srgb8;
+  s.target = createOffscreenTarget(s.context, {scene.output.width, scene.output.height}, format);
+
+  const FrameOptions frameOptions{.shading = shading};
+  const FrameTiming first = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
+  if (o.frames > 0) {
+    std::vector<double> gpu, cpu;
+    for (int i = 0; i < o.frames; ++i) {
+      const FrameTiming t = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
+      gpu.push_back(t.gpuMs);
+      cpu.push_back(t.cpuMs);
+    }
+    std::printf("device: %s\n", s.context.chosen.name.c_str());
+    std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(), scene.output.width,
+                scene.output.height, (unsigned long long)s.gpuScene.triangleCount, scene.lights.size());
+    std::printf("first frame: gpu %.3f ms, cpu %.3f ms (includes shader compilation)\n", first.gpuMs, first.cpuMs);
+    std::printf("%d frames: gpu median %.3f ms (min %.3f, max %.3f); cpu median %.3f ms (min %.3f, max %.3f)\n",
+                o.frames, median(gpu), *std::min_element(gpu.begin(), gpu.end()),
+                *std::max_element(gpu.begin(), gpu.end()), median(cpu), *std::min_element(cpu.begin(), cpu.end()),
+                *std::max_element(cpu.begin(), cpu.end()));
+  }
+  const Result<void> written = floatOutput ? writeImage(o.output, readbackImage(s.target))
+                                           : writeImage8(o.output, scene.output.width, scene.output.height,
+                                                         readbackBytes(s.target));
+  if (!written) return fail(written.error().message);
+  if (s.context.validation->total() > 0)
+    return fail(fmt::format("{} Vulkan validation messages (see above)", s.context.validation->total()));
+  return 0;
+}
+
+} // namespace
+
+Command addRenderCommand(CLI::App &app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App *cmd = app.add_subcommand("render", "render a scene offscreen and write an image");
+  cmd->add_option("scene", o->scene, "scene file (JSON, docs/scene-format.md)")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "output image; the extension picks the format: .exr/.hdr/.pfm hold linear float "
+                  "values unclamped, others (.png, .jpg, .tif, ...) are 8-bit sRGB")
+      ->required();
+  cmd->add_option("--shading", o->shading, "override every object's method: flat, gouraud or phong");
+  cmd->add_option("--size", o->size, "override the output size, WIDTHxHEIGHT");
+  cmd->add_flag("--linear", o->linear, "8-bit outputs hold the clamped linear values, not sRGB-encoded");
+  cmd->add_option("--frames", o->frames,
+                  "render N more frames after the first and print GPU (timestamp) and CPU times per frame")
+      ->check(CLI::Range(0, 100000));
+  addDeviceOptions(*cmd, o->device);
+  return [o] { return runRender(*o); };
+}
+
+} // namespace sl::app

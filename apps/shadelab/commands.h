@@ -1,0 +1,27 @@
+#pragma once
+// The subcommands of the shadelab executable. Each registers its options on the CLI11 app and
+// returns a function that runs it, giving the process exit status. The apps are thin: they parse
+// arguments and call the engine.
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sl::app {
+
+using Command = std::function<int()>;
+
+// Options every GPU subcommand takes.
+struct DeviceOptions {
+  std::string device;
+  bool validation = false;
+};
+void addDeviceOptions(CLI::App &cmd, DeviceOptions &options);
+
+Command addRenderCommand(CLI::App &app);
+Command addInfoCommand(CLI::App &app);
+
+// Prints "shadelab: error: MESSAGE" and returns the failure exit status.
+int fail(const std::string &message);
+
+} // namespace sl::app

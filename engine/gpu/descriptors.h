@@ -1,0 +1,32 @@
+#pragma once
+// Descriptor set layouts, pools and writes. shadelab binds one set (set 0) whose bindings are the
+// constants of shaders/include/shadelab/config.h.
+#include <cstdint>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "gpu/buffer.h"
+#include "gpu/context.h"
+
+namespace sl {
+
+struct DescriptorBinding {
+  std::uint32_t binding;
+  VkDescriptorType type;
+  VkShaderStageFlags stages;
+};
+
+VkDescriptorSetLayout createDescriptorSetLayout(const GpuContext &c,
+                                                const std::vector<DescriptorBinding> &bindings);
+
+// A pool sized for `sets` sets of exactly these bindings.
+VkDescriptorPool createDescriptorPool(const GpuContext &c, const std::vector<DescriptorBinding> &bindings,
+                                      std::uint32_t sets);
+VkDescriptorSet allocateDescriptorSet(const GpuContext &c, VkDescriptorPool pool, VkDescriptorSetLayout layout);
+
+// Points `binding` of `set` at the whole of `buffer`.
+void writeBufferDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32_t binding,
+                           VkDescriptorType type, const Buffer &buffer);
+
+} // namespace sl

@@ -1,0 +1,140 @@
+#include "gpu/pipeline.h"
+
+#include "gpu/vk_check.h"
+#include "scene/mesh.h"
+
+namespace sl {
+
+namespace {
+struct Specialization {
+  std::vector<VkSpecializationMapEntry> entries;
+  std::vector<std::uint32_t> data;
+  VkSpecializationInfo info{};
+};
+
+void fill(Specialization &s, const std::vector<SpecConstant> &constants) {
+  for (const SpecConstant &k : constants) {
+    s.entries.push_back({.constantID = k.id, .offset = std::uint32_t(4 * s.data.size()), .size = 4});
+    s.data.push_back(k.value);
+  }
+  s.info = {.mapEntryCount = std::uint32_t(s.entries.size()),
+            .pMapEntries = s.entries.data(),
+            .dataSize = s.data.size() * 4,
+            .pData = s.data.data()};
+}
+} // namespace
+
+VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout setLayout,
+                                      std::uint32_t pushConstantBytes) {
+  const VkPushConstantRange range{.stageFlags = VK_SHADER_STAGE_ALL, .offset = 0, .size = pushConstantBytes};
+  const VkPipelineLayoutCreateInfo info{.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+                                        .setLayoutCount = 1,
+                                        .pSetLayouts = &setLayout,
+                                        .pushConstantRangeCount = pushConstantBytes ? 1u : 0u,
+                                        .pPushConstantRanges = &range};
+  VkPipelineLayout layout;
+  VK_CHECK(vkCreatePipelineLayout(c.device, &info, nullptr, &layout));
+  return layout;
+}
+
+VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc, VkPipelineCache cache) {
+  Specialization spec;
+  fill(spec, desc.specialization);
+  const VkPipelineShaderStageCreateInfo stages[] = {
+      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+       .stage = VK_SHADER_STAGE_VERTEX_BIT,
+       .module = desc.vertexShader,
+       .pName = "main",
+       .pSpecializationInfo = &spec.info},
+      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+       .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+       .module = desc.fragmentShader,
+       .pName = "main",
+       .pSpecializationInfo = &spec.info}};
+
+  const VkVertexInputBindingDescription binding{.binding = 0, .stride = sizeof(Vertex),
+                                                .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
+  std::vector<VkVertexInputAttributeDescription> attributes;
+  if (desc.vertexInputs & kVertexPosition)
+    attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, position))});
+  if (desc.vertexInputs & kVertexNormal)
+    attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, normal))});
+  if (desc.vertexInputs & kVertexUv)
+    attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, std::uint32_t(offsetof(Vertex, uv))});
+  const VkPipelineVertexInputStateCreateInfo vertexInput{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+      .vertexBindingDescriptionCount = 1,
+      .pVertexBindingDescriptions = &binding,
+      .vertexAttributeDescriptionCount = std::uint32_t(attributes.size()),
+      .pVertexAttributeDescriptions = attributes.data()};
+  const VkPipelineInputAssemblyStateCreateInfo inputAssembly{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+      .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+  const VkPipelineViewportStateCreateInfo viewport{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                                   .viewportCount = 1,
+                                                   .scissorCount = 1};
+  const VkPipelineRasterizationStateCreateInfo raster{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+      .polygonMode = VK_POLYGON_MODE_FILL,
+      .cullMode = desc.cullMode,
+      .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, // dynamic; flipped per mirrored object
+      .lineWidth = 1.0f};
+  const VkPipelineMultisampleStateCreateInfo multisample{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+      .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+  const VkPipelineDepthStencilStateCreateInfo depth{.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+                                                    .depthTestEnable = VK_TRUE,
+                                                    .depthWriteEnable = VK_TRUE,
+                                                    .depthCompareOp = VK_COMPARE_OP_LESS};
+  const VkPipelineColorBlendAttachmentState blendAttachment{
+      .blendEnable = VK_FALSE,
+      .colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                        VK_COLOR_COMPONENT_A_BIT};
+  const VkPipelineColorBlendStateCreateInfo blend{.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                                  .attachmentCount = 1,
+                                                  .pAttachments = &blendAttachment};
+  const VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                                          VK_DYNAMIC_STATE_FRONT_FACE};
+  const VkPipelineDynamicStateCreateInfo dynamic{.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                                 .dynamicStateCount = 3,
+                                                 .pDynamicStates = dynamicStates};
+  const VkPipelineRenderingCreateInfo rendering{.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+                                                .colorAttachmentCount = 1,
+                                                .pColorAttachmentFormats = &desc.colorFormat,
+                                                .depthAttachmentFormat = desc.depthFormat};
+  const VkGraphicsPipelineCreateInfo info{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                          .pNext = &rendering,
+                                          .stageCount = 2,
+                                          .pStages = stages,
+                                          .pVertexInputState = &vertexInput,
+                                          .pInputAssemblyState = &inputAssembly,
+                                          .pViewportState = &viewport,
+                                          .pRasterizationState = &raster,
+                                          .pMultisampleState = &multisample,
+                                          .pDepthStencilState = &depth,
+                                          .pColorBlendState = &blend,
+                                          .pDynamicState = &dynamic,
+                                          .layout = desc.layout};
+  VkPipeline pipeline;
+  VK_CHECK(vkCreateGraphicsPipelines(c.device, cache, 1, &info, nullptr, &pipeline));
+  return pipeline;
+}
+
+VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader, VkPipelineLayout layout,
+                                 const std::vector<SpecConstant> &specialization, VkPipelineCache cache) {
+  Specialization spec;
+  fill(spec, specialization);
+  const VkComputePipelineCreateInfo info{
+      .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+      .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                .stage = VK_SHADER_STAGE_COMPUTE_BIT,
+                .module = shader,
+                .pName = "main",
+                .pSpecializationInfo = &spec.info},
+      .layout = layout};
+  VkPipeline pipeline;
+  VK_CHECK(vkCreateComputePipelines(c.device, cache, 1, &info, nullptr, &pipeline));
+  return pipeline;
+}
+
+} // namespace sl

@@ -1,0 +1,45 @@
+#pragma once
+// Every pipeline is built from one plain description and one function (after niagara):
+// dynamic rendering, dynamic viewport, scissor and front face, specialization constants for the
+// small switches (light counts per type).
+#include <cstdint>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "gpu/context.h"
+
+namespace sl {
+
+struct SpecConstant {
+  std::uint32_t id;
+  std::uint32_t value;
+};
+
+// Vertex inputs, all from binding 0 with the layout of sl::Vertex (scene/mesh.h).
+enum VertexInputBits : std::uint32_t {
+  kVertexPosition = 1u << 0, // location 0, vec3
+  kVertexNormal = 1u << 1,   // location 1, vec3
+  kVertexUv = 1u << 2,       // location 2, vec2
+};
+
+struct GraphicsPipelineDesc {
+  VkShaderModule vertexShader = VK_NULL_HANDLE;
+  VkShaderModule fragmentShader = VK_NULL_HANDLE;
+  std::vector<SpecConstant> specialization; // given to both stages
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  std::uint32_t vertexInputs = kVertexPosition | kVertexNormal;
+  VkFormat colorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+  VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
+  VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;
+};
+
+VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc, VkPipelineCache cache);
+
+VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader, VkPipelineLayout layout,
+                                 const std::vector<SpecConstant> &specialization, VkPipelineCache cache);
+
+VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout setLayout,
+                                      std::uint32_t pushConstantBytes);
+
+} // namespace sl

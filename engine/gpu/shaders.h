@@ -1,0 +1,23 @@
+#pragma once
+// SPIR-V files are built into bin/shaders beside the executables (cmake/CompileShaders.cmake) and
+// found relative to the running executable, never the working directory. Search order:
+// $SHADELAB_SHADER_DIR, <exe dir>/shaders, <exe dir>/../share/shadelab/shaders.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/result.h"
+#include "gpu/context.h"
+
+namespace sl {
+
+std::filesystem::path executableDirectory();
+Result<std::filesystem::path> findShaderDirectory();
+Result<std::vector<std::uint32_t>> loadSpirv(const std::filesystem::path &file);
+
+VkShaderModule createShaderModule(const GpuContext &c, const std::vector<std::uint32_t> &code);
+
+} // namespace sl

@@ -1,0 +1,128 @@
+#include "image/image_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+namespace sl {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lowerExtension(const fs::path &p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+fs::path temporaryPath(const fs::path &path) {
+  return path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
+}
+
+// Writes `pixels` (channels × width × height of `type`) to a temporary file in the format that
+// `path`'s extension names, then renames it over `path`.
+Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height, int channels,
+                         OIIO::TypeDesc type, const void *pixels, bool srgb) {
+  if (Result<void> ok = checkOutputPath(path); !ok) return ok;
+  auto out = OIIO::ImageOutput::create(path.string());
+  if (!out) return Error{fmt::format("{}: no image format for this extension", path.string())};
+  OIIO::ImageSpec spec(int(width), int(height), channels, type);
+  if (srgb) spec.attribute("oiio:ColorSpace", "sRGB");
+  if (type == OIIO::TypeDesc::FLOAT && channels == 4) spec.alpha_channel = 3;
+  const fs::path tmp = temporaryPath(path);
+  if (!out->open(tmp.string(), spec))
+    return Error{fmt::format("{}: cannot write: {}", path.string(), out->geterror())};
+  const bool wrote = out->write_image(type, pixels);
+  const std::string writeError = wrote ? "" : out->geterror();
+  const bool closed = out->close();
+  std::error_code ec;
+  if (!wrote || !closed) {
+    fs::remove(tmp, ec);
+    return Error{fmt::format("{}: cannot write: {}", path.string(), wrote ? out->geterror() : writeError)};
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return Error{fmt::format("{}: cannot write: {}", path.string(), ec.message())};
+  }
+  return {};
+}
+
+} // namespace
+
+float linearToSrgb(float v) {
+  v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
+  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+
+bool isFloatImageFormat(const fs::path &path) {
+  const std::string e = lowerExtension(path);
+  return e == ".exr" || e == ".hdr" || e == ".pfm";
+}
+
+Result<void> checkOutputPath(const fs::path &path) {
+  if (path.empty() || path.filename().empty()) return Error{"output path is empty"};
+  auto probe = OIIO::ImageOutput::create(path.string());
+  if (!probe)
+    return Error{fmt::format("{}: unknown image format '{}' (use .png, .exr, .jpg, .tif, .hdr, ...)",
+                             path.string(), path.extension().string())};
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return Error{fmt::format("{}: folder {} does not exist", path.string(), dir.string())};
+  if (::access(dir.c_str(), W_OK) != 0)
+    return Error{fmt::format("{}: folder {} is not writable", path.string(), dir.string())};
+  if (fs::is_directory(path, ec)) return Error{fmt::format("{}: is a folder", path.string())};
+  return {};
+}
+
+Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) {
+  if (isFloatImageFormat(path))
+    return writeAtomic(path, image.width, image.height, 4, OIIO::TypeDesc::FLOAT, image.pixels.data(), false);
+  std::vector<std::uint8_t> rgb(image.pixels.size() * 3);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float v = image.pixels[i][c];
+      const float e = linear ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : linearToSrgb(v);
+      rgb[3 * i + c] = std::uint8_t(std::lround(e * 255.0f));
+    }
+  return writeAtomic(path, image.width, image.height, 3, OIIO::TypeDesc::UINT8, rgb.data(), !linear);
+}
+
+Result<void> writeImage8(const fs::path &path, std::uint32_t width, std::uint32_t height,
+                         const std::vector<std::uint8_t> &rgba) {
+  std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
+  for (std::size_t i = 0; i < std::size_t(width) * height; ++i)
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgba[4 * i + c];
+  return writeAtomic(path, width, height, 3, OIIO::TypeDesc::UINT8, rgb.data(), true);
+}
+
+Result<ImageF> readImage(const fs::path &path, bool linear) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return Error{fmt::format("{}: cannot read image: {}", path.string(), OIIO::geterror())};
+  const OIIO::ImageSpec &spec = in->spec();
+  const int channels = spec.nchannels;
+  std::vector<float> data(std::size_t(spec.width) * spec.height * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
+    return Error{fmt::format("{}: cannot read image: {}", path.string(), in->geterror())};
+  const bool decode = !linear && spec.format.basetype != OIIO::TypeDesc::FLOAT &&
+                      spec.format.basetype != OIIO::TypeDesc::HALF;
+  ImageF img = makeImage(std::uint32_t(spec.width), std::uint32_t(spec.height), glm::vec4(0, 0, 0, 1));
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    glm::vec4 &p = img.pixels[i];
+    for (int c = 0; c < std::min(channels, 4); ++c) {
+      const float v = data[i * channels + c];
+      p[c] = (decode && c < 3) ? srgbToLinear(v) : v;
+    }
+    if (channels < 3) p.g = p.b = p.r; // grey
+  }
+  return img;
+}
+
+} // namespace sl

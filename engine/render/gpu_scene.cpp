@@ -1,0 +1,87 @@
+#include "render/gpu_scene.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "gpu/descriptors.h"
+#include "scene/primitives.h"
+#include "scene/transform.h"
+
+namespace sl {
+
+namespace {
+// Vulkan rejects zero-sized buffers; empty scenes still bind valid ones.
+VkDeviceSize atLeast16(std::size_t bytes) { return std::max<VkDeviceSize>(bytes, 16); }
+} // namespace
+
+GpuScene uploadScene(const Renderer &r, const Scene &scene) {
+  const GpuContext &c = *r.context;
+  GpuScene s;
+  std::vector<Vertex> vertices;
+  std::vector<std::uint32_t> indices;
+  std::vector<gpu::GpuFace> faces;
+  std::vector<gpu::GpuObject> objects;
+  for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
+    const Object &obj = scene.objects[i];
+    const Mesh mesh = buildMesh(obj.mesh);
+    const std::vector<gpu::GpuFace> meshFaces = computeFaces(mesh);
+    const glm::mat4 model = modelMatrix(obj.transform);
+    gpu::GpuObject g{};
+    g.model = model;
+    g.normalMatrix = glm::mat4(normalMatrix(model));
+    g.material = packMaterial(scene.materials.at(obj.material));
+    g.offsets = glm::uvec4(std::uint32_t(faces.size()), mesh.triangleCount(), 0, 0);
+    objects.push_back(g);
+    s.draws.push_back({.objectIndex = i,
+                       .method = obj.shading.value_or(scene.output.shading),
+                       .firstIndex = std::uint32_t(indices.size()),
+                       .indexCount = std::uint32_t(mesh.indices.size()),
+                       .vertexOffset = std::int32_t(vertices.size()),
+                       .faceCount = mesh.triangleCount(),
+                       .flipWinding = flipsWinding(model)});
+    s.triangleCount += mesh.triangleCount();
+    vertices.insert(vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
+    faces.insert(faces.end(), meshFaces.begin(), meshFaces.end());
+  }
+  auto deviceBuffer = [&](Buffer &b, const void *data, std::size_t bytes, VkBufferUsageFlags usage) {
+    b = createBuffer(c, atLeast16(bytes), usage, MemoryUse::DeviceLocal);
+    uploadBuffer(c, b, data, bytes);
+  };
+  deviceBuffer(s.vertices, vertices.data(), vertices.size() * sizeof(Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  deviceBuffer(s.indices, indices.data(), indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  deviceBuffer(s.faces, faces.data(), faces.size() * sizeof(gpu::GpuFace), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  deviceBuffer(s.objects, objects.data(), objects.size() * sizeof(gpu::GpuObject), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  s.faceColors = createBuffer(c, atLeast16(faces.size() * sizeof(glm::vec4)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                              MemoryUse::DeviceLocal);
+  s.frame = createBuffer(c, sizeof(gpu::GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::HostVisible);
+
+  const std::vector<DescriptorBinding> bindings = {
+      {std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
+      {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
+      {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
+      {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0}};
+  s.descriptorPool = createDescriptorPool(c, bindings, 1);
+  s.descriptorSet = allocateDescriptorSet(c, s.descriptorPool, r.setLayout);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, s.frame);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.objects);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaces, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faces);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaceColors, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faceColors);
+  return s;
+}
+
+void destroyGpuScene(const Renderer &r, GpuScene &s) {
+  const GpuContext &c = *r.context;
+  vkDeviceWaitIdle(c.device);
+  if (s.descriptorPool) vkDestroyDescriptorPool(c.device, s.descriptorPool, nullptr); // frees the set
+  for (Buffer *b : {&s.vertices, &s.indices, &s.faces, &s.faceColors, &s.objects, &s.frame}) destroyBuffer(c, *b);
+  s = GpuScene{};
+}
+
+void updateFrame(GpuScene &s, const Scene &scene, float aspect) {
+  const glm::mat4 viewProj = projectionMatrix(scene.camera, aspect) * viewMatrix(scene.camera);
+  const gpu::GpuFrame frame = packFrame(scene, viewProj);
+  std::memcpy(s.frame.mapped, &frame, sizeof frame); // host-visible and coherent
+}
+
+} // namespace sl

@@ -1,0 +1,45 @@
+#pragma once
+// A scene's geometry and per-object data on the GPU: every object's mesh in one vertex and one
+// index buffer, the flat-shading face data, the object buffer (transforms and materials) and the
+// frame uniform block, plus the descriptor set that binds them. Geometry is fixed at upload;
+// camera and lights are rewritten by updateFrame before each frame.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "gpu/buffer.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace sl {
+
+struct DrawItem {
+  std::uint32_t objectIndex;
+  ShadingMethod method;       // the object's own, or the scene output's
+  std::uint32_t firstIndex;
+  std::uint32_t indexCount;
+  std::int32_t vertexOffset;
+  std::uint32_t faceCount;
+  bool flipWinding;           // mirrored transform: front faces wind clockwise
+};
+
+struct GpuScene {
+  Buffer vertices;
+  Buffer indices;
+  Buffer faces;      // GpuFace per triangle of every object
+  Buffer faceColors; // vec4 per triangle, written by the flat pass
+  Buffer objects;    // GpuObject per object
+  Buffer frame;      // GpuFrame, host-visible
+  VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
+  VkDescriptorSet descriptorSet = VK_NULL_HANDLE;
+  std::vector<DrawItem> draws;
+  std::uint64_t triangleCount = 0;
+};
+
+GpuScene uploadScene(const Renderer &r, const Scene &scene);
+void destroyGpuScene(const Renderer &r, GpuScene &s);
+
+// Camera and lights for the next frame (aspect = width / height of the target).
+void updateFrame(GpuScene &s, const Scene &scene, float aspect);
+
+} // namespace sl

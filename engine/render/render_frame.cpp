@@ -1,0 +1,113 @@
+#include "render/render_frame.h"
+
+#include <chrono>
+
+#include "gpu/commands.h"
+#include "gpu/image.h"
+
+namespace sl {
+
+namespace {
+
+PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
+  if (o.constantColor) return PipelineKind::Constant;
+  return toPipelineKind(o.shading.value_or(d.method));
+}
+
+void recordFlatPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const LightCounts &lights,
+                    const FrameOptions &o) {
+  bool any = false;
+  for (const DrawItem &d : s.draws) {
+    if (kindFor(d, o) != PipelineKind::Flat || d.faceCount == 0) continue;
+    if (!any) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, flatComputePipeline(r, lights));
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.pipelineLayout, 0, 1, &s.descriptorSet, 0,
+                              nullptr);
+      any = true;
+    }
+    const PushConstants push{d.objectIndex, d.faceCount};
+    vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
+    vkCmdDispatch(cmd, (d.faceCount + gpu::kFlatWorkgroupSize - 1) / gpu::kFlatWorkgroupSize, 1, 1);
+  }
+  if (any)
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+}
+
+} // namespace
+
+FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenTarget &target,
+                        const FrameOptions &o) {
+  const GpuContext &c = *r.context;
+  const auto t0 = std::chrono::steady_clock::now();
+  const LightCounts lights = countLights(scene);
+  VkCommandBuffer cmd = beginFrame(c, r.frame);
+  // The previous frame has completed (beginFrame waited), so the uniform block is free to rewrite.
+  updateFrame(s, scene, float(target.extent.width) / float(target.extent.height));
+  beginTimestamp(cmd, r.timestamps, 0);
+  beginStatistics(cmd, r.statistics);
+  recordFlatPass(r, s, cmd, lights, o);
+
+  transitionImage(cmd, target.color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  transitionImage(cmd, target.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  const glm::vec3 bg = scene.output.background;
+  const VkRenderingAttachmentInfo colorAttachment{
+      .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+      .imageView = target.color.view,
+      .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+      .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+      .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+      .clearValue = {.color = {{bg.r, bg.g, bg.b, 0.0f}}}}; // alpha 0: background (coverage)
+  const VkRenderingAttachmentInfo depthAttachment{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+                                                  .imageView = target.depth.view,
+                                                  .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                                  .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                                  .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                                  .clearValue = {.depthStencil = {1.0f, 0}}};
+  const VkRenderingInfo rendering{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
+                                  .renderArea = {{0, 0}, target.extent},
+                                  .layerCount = 1,
+                                  .colorAttachmentCount = 1,
+                                  .pColorAttachments = &colorAttachment,
+                                  .pDepthAttachment = &depthAttachment};
+  vkCmdBeginRendering(cmd, &rendering);
+  const VkViewport viewport{0, 0, float(target.extent.width), float(target.extent.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, target.extent};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  if (!s.draws.empty()) {
+    const VkDeviceSize zero = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &s.vertices.buffer, &zero);
+    vkCmdBindIndexBuffer(cmd, s.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1, &s.descriptorSet, 0,
+                            nullptr);
+  }
+  VkPipeline bound = VK_NULL_HANDLE;
+  for (const DrawItem &d : s.draws) {
+    VkPipeline p = graphicsPipeline(r, {kindFor(d, o), lights, target.color.format});
+    if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
+    vkCmdSetFrontFace(cmd, d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    const PushConstants push{d.objectIndex, d.faceCount};
+    vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
+    vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+  }
+  vkCmdEndRendering(cmd);
+  endStatistics(cmd, r.statistics);
+  if (o.readback) recordReadback(cmd, target);
+  endTimestamp(cmd, r.timestamps, 0);
+  submitFrame(c, r.frame);
+  waitFrame(c, r.frame);
+
+  FrameTiming t;
+  t.cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  t.gpuMs = readTimestampMs(c, r.timestamps, 0);
+  t.statistics = readStatistics(c, r.statistics);
+  return t;
+}
+
+} // namespace sl

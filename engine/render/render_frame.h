@@ -1,0 +1,31 @@
+#pragma once
+// Records, submits and waits for one frame of a scene into an offscreen target:
+//   [flat pass: compute colour per triangle] -> barrier -> draw every object with its pipeline
+//   -> copy the colour image into the target's readback buffer.
+// The whole command buffer is bracketed by timestamps; pipeline statistics are gathered where the
+// device has them.
+#include <optional>
+
+#include "gpu/offscreen_target.h"
+#include "gpu/timestamps.h"
+#include "render/gpu_scene.h"
+#include "render/renderer.h"
+
+namespace sl {
+
+struct FrameOptions {
+  std::optional<ShadingMethod> shading; // overrides every object's method
+  bool constantColor = false;           // draw everything with the Constant (unlit) pipeline
+  bool readback = true;                 // copy the colour into the target's readback buffer
+};
+
+struct FrameTiming {
+  double gpuMs = 0; // from timestamp queries
+  double cpuMs = 0; // record + submit + wait, wall clock
+  std::optional<PipelineStats> statistics;
+};
+
+FrameTiming renderFrame(Renderer &r, GpuScene &gpuScene, const Scene &scene, OffscreenTarget &target,
+                        const FrameOptions &options = {});
+
+} // namespace sl

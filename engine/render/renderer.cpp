@@ -1,0 +1,144 @@
+#include "render/renderer.h"
+
+#include <fmt/format.h>
+
+#include "gpu/descriptors.h"
+#include "gpu/pipeline.h"
+#include "gpu/shaders.h"
+#include "gpu/vk_check.h"
+
+namespace sl {
+
+namespace {
+
+constexpr const char *kShaderFiles[] = {"position.vert", "flat_faces.comp", "flat.frag", "constant.frag",
+                                        "gouraud.vert",  "gouraud.frag",    "phong.vert", "phong.frag"};
+
+std::vector<DescriptorBinding> setBindings() {
+  const VkShaderStageFlags all = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+  return {{std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
+          {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, all},
+          {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+          {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
+}
+
+std::vector<SpecConstant> lightSpecialization(const LightCounts &l) {
+  return {{std::uint32_t(gpu::kSpecNumAmbient), l.ambient},
+          {std::uint32_t(gpu::kSpecNumDirectional), l.directional},
+          {std::uint32_t(gpu::kSpecNumPoint), l.point},
+          {std::uint32_t(gpu::kSpecNumSpot), l.spot}};
+}
+
+std::string variantName(const PipelineVariantKey &k, const char *suffix) {
+  return fmt::format("{}{} a{} d{} p{} s{}", toString(k.kind), suffix, k.lights.ambient, k.lights.directional,
+                     k.lights.point, k.lights.spot);
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+const char *toString(PipelineKind kind) {
+  switch (kind) {
+  case PipelineKind::Flat: return "flat";
+  case PipelineKind::Gouraud: return "gouraud";
+  case PipelineKind::Phong: return "phong";
+  case PipelineKind::Constant: return "constant";
+  }
+  return "?";
+}
+
+PipelineKind toPipelineKind(ShadingMethod method) {
+  switch (method) {
+  case ShadingMethod::Flat: return PipelineKind::Flat;
+  case ShadingMethod::Gouraud: return PipelineKind::Gouraud;
+  case ShadingMethod::Phong: return PipelineKind::Phong;
+  }
+  return PipelineKind::Phong;
+}
+
+Result<Renderer> createRenderer(const GpuContext &c) {
+  Result<std::filesystem::path> dir = findShaderDirectory();
+  if (!dir) return dir.error();
+  Renderer r;
+  r.context = &c;
+  for (const char *file : kShaderFiles) {
+    Result<std::vector<std::uint32_t>> code = loadSpirv(*dir / (std::string(file) + ".spv"));
+    if (!code) {
+      destroyRenderer(r);
+      return code.error();
+    }
+    r.shaders[file] = createShaderModule(c, *code);
+  }
+  r.setLayout = createDescriptorSetLayout(c, setBindings());
+  r.pipelineLayout = createPipelineLayout(c, r.setLayout, sizeof(PushConstants));
+  const VkPipelineCacheCreateInfo cacheInfo{.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+  VK_CHECK(vkCreatePipelineCache(c.device, &cacheInfo, nullptr, &r.pipelineCache));
+  r.samplers = createSamplerSet(c);
+  r.frame = createFrameCommands(c);
+  r.timestamps = createTimestampPool(c, 1);
+  r.statistics = createStatisticsQuery(c);
+  return r;
+}
+
+void destroyRenderer(Renderer &r) {
+  if (!r.context) return;
+  const GpuContext &c = *r.context;
+  vkDeviceWaitIdle(c.device);
+  for (auto &[key, p] : r.graphicsPipelines) vkDestroyPipeline(c.device, p, nullptr);
+  for (auto &[key, p] : r.flatComputePipelines) vkDestroyPipeline(c.device, p, nullptr);
+  for (auto &[name, m] : r.shaders) vkDestroyShaderModule(c.device, m, nullptr);
+  destroyStatisticsQuery(c, r.statistics);
+  destroyTimestampPool(c, r.timestamps);
+  destroyFrameCommands(c, r.frame);
+  destroySamplerSet(c, r.samplers);
+  if (r.pipelineCache) vkDestroyPipelineCache(c.device, r.pipelineCache, nullptr);
+  if (r.pipelineLayout) vkDestroyPipelineLayout(c.device, r.pipelineLayout, nullptr);
+  if (r.setLayout) vkDestroyDescriptorSetLayout(c.device, r.setLayout, nullptr);
+  r = Renderer{};
+}
+
+VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
+  if (auto it = r.graphicsPipelines.find(key); it != r.graphicsPipelines.end()) return it->second;
+  GraphicsPipelineDesc desc;
+  desc.layout = r.pipelineLayout;
+  desc.colorFormat = key.colorFormat;
+  desc.specialization = lightSpecialization(key.lights);
+  switch (key.kind) {
+  case PipelineKind::Flat:
+  case PipelineKind::Constant:
+    desc.vertexShader = r.shaders.at("position.vert");
+    desc.fragmentShader = r.shaders.at(key.kind == PipelineKind::Flat ? "flat.frag" : "constant.frag");
+    desc.vertexInputs = kVertexPosition;
+    break;
+  case PipelineKind::Gouraud:
+    desc.vertexShader = r.shaders.at("gouraud.vert");
+    desc.fragmentShader = r.shaders.at("gouraud.frag");
+    break;
+  case PipelineKind::Phong:
+    desc.vertexShader = r.shaders.at("phong.vert");
+    desc.fragmentShader = r.shaders.at("phong.frag");
+    break;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  VkPipeline p = createGraphicsPipeline(*r.context, desc, r.pipelineCache);
+  r.creations.push_back({variantName(key, ""), msSince(t0)});
+  r.graphicsPipelines[key] = p;
+  return p;
+}
+
+VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights) {
+  const PipelineVariantKey key{PipelineKind::Flat, lights, VK_FORMAT_UNDEFINED};
+  if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end()) return it->second;
+  const auto t0 = std::chrono::steady_clock::now();
+  VkPipeline p = createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"), r.pipelineLayout,
+                                       lightSpecialization(lights), r.pipelineCache);
+  r.creations.push_back({variantName(key, "-faces"), msSince(t0)});
+  r.flatComputePipelines[key] = p;
+  return p;
+}
+
+} // namespace sl

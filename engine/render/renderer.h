@@ -1,0 +1,74 @@
+#pragma once
+// The renderer: what stays the same across scenes and frames — the descriptor set layout, the
+// pipeline layout, shader modules, the pipeline variants created so far, the stock samplers, the
+// frame's command buffer and its queries. One renderer per context; two renderers in one process
+// are independent (no globals).
+#include <chrono>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/result.h"
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "gpu/samplers.h"
+#include "gpu/timestamps.h"
+#include "shading/pack.h"
+
+namespace sl {
+
+// What a draw's pipeline does. Flat, Gouraud and Phong are the three shading methods; Constant
+// (material diffuse colour, no lighting) is the cost floor the benchmarks compare against.
+enum class PipelineKind : std::uint32_t { Flat, Gouraud, Phong, Constant };
+const char *toString(PipelineKind kind);
+PipelineKind toPipelineKind(ShadingMethod method);
+
+struct PipelineVariantKey {
+  PipelineKind kind;
+  LightCounts lights;
+  VkFormat colorFormat;
+  bool operator<(const PipelineVariantKey &o) const {
+    auto t = [](const PipelineVariantKey &k) {
+      return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point, k.lights.spot, k.colorFormat);
+    };
+    return t(*this) < t(o);
+  }
+};
+
+// One entry per pipeline the renderer created, for --explain and the benchmarks.
+struct PipelineCreation {
+  std::string name; // e.g. "phong a1 d1 p2 s0 rgba32f"
+  double milliseconds;
+};
+
+struct Renderer {
+  const GpuContext *context = nullptr;
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
+  VkPipelineCache pipelineCache = VK_NULL_HANDLE;
+  std::map<std::string, VkShaderModule> shaders; // by file name, e.g. "phong.frag"
+  std::map<PipelineVariantKey, VkPipeline> graphicsPipelines;
+  std::map<PipelineVariantKey, VkPipeline> flatComputePipelines; // colorFormat unused (0)
+  std::vector<PipelineCreation> creations;
+  SamplerSet samplers;
+  FrameCommands frame;
+  TimestampPool timestamps; // pair 0: the whole frame
+  StatisticsQuery statistics;
+};
+
+struct PushConstants {
+  std::uint32_t objectIndex;
+  std::uint32_t faceCount;
+};
+
+Result<Renderer> createRenderer(const GpuContext &context);
+void destroyRenderer(Renderer &renderer); // waits for the device first
+
+// The pipeline for a variant, created on first use.
+VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key);
+VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights);
+
+} // namespace sl

@@ -1,0 +1,77 @@
+#include "shading/pack.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+LightCounts countLights(const Scene &scene) {
+  LightCounts c;
+  for (const Light &l : scene.lights) {
+    switch (l.type) {
+    case LightType::Ambient: ++c.ambient; break;
+    case LightType::Directional: ++c.directional; break;
+    case LightType::Point: ++c.point; break;
+    case LightType::Spot: ++c.spot; break;
+    }
+  }
+  return c;
+}
+
+gpu::GpuLight packLight(const Light &light) {
+  gpu::GpuLight g{};
+  g.position = glm::vec4(light.position, 0.0f);
+  // cos(cutoff) in .w. A cutoff of 180° must admit every direction, including spotDot = −1 − ε
+  // from rounding, so it is stored below −1.
+  const float cosCutoff =
+      light.cutoffDegrees >= 180.0f ? -2.0f : float(std::cos(double(light.cutoffDegrees) * M_PI / 180.0));
+  g.direction = glm::vec4(light.direction, cosCutoff);
+  g.ambient = glm::vec4(light.ambient, light.exponent);
+  g.diffuse = glm::vec4(light.diffuse, 0.0f);
+  g.specular = glm::vec4(light.specular, 0.0f);
+  g.attenuation = glm::vec4(light.attenuation, 0.0f);
+  return g;
+}
+
+gpu::GpuMaterial packMaterial(const Material &material) {
+  gpu::GpuMaterial g{};
+  g.ambient = glm::vec4(material.ambient, material.shininess);
+  g.diffuse = glm::vec4(material.diffuse, float(std::uint32_t(material.specularModel)));
+  g.specular = glm::vec4(material.specular, 0.0f);
+  return g;
+}
+
+gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
+  gpu::GpuFrame f{};
+  f.viewProj = viewProj;
+  f.eye = glm::vec4(scene.camera.position, 1.0f);
+  const LightCounts c = countLights(scene);
+  f.lightCounts = glm::uvec4(c.ambient, c.directional, c.point, c.spot);
+  std::uint32_t next = 0;
+  for (LightType type : {LightType::Ambient, LightType::Directional, LightType::Point, LightType::Spot})
+    for (const Light &l : scene.lights)
+      if (l.type == type && next < gpu::kMaxLights) f.lights[next++] = packLight(l);
+  return f;
+}
+
+namespace {
+glm::dvec4 d(glm::vec4 v) { return glm::dvec4(v); }
+gpud::GpuLight toDouble(const gpu::GpuLight &l) {
+  return {d(l.position), d(l.direction), d(l.ambient), d(l.diffuse), d(l.specular), d(l.attenuation)};
+}
+} // namespace
+
+gpud::GpuMaterial toDouble(const gpu::GpuMaterial &m) {
+  return {d(m.ambient), d(m.diffuse), d(m.specular)};
+}
+
+gpud::GpuFrame toDouble(const gpu::GpuFrame &f) {
+  gpud::GpuFrame g{};
+  g.viewProj = glm::dmat4(f.viewProj);
+  g.eye = d(f.eye);
+  g.lightCounts = f.lightCounts;
+  for (std::uint32_t i = 0; i < gpu::kMaxLights; ++i) g.lights[i] = toDouble(f.lights[i]);
+  return g;
+}
+
+} // namespace sl

@@ -1,0 +1,31 @@
+#pragma once
+// Scene model -> GPU layouts (shared_types.h). The renderer uploads what these return and the CPU
+// reference evaluates the very same structs, so both see identical light and material values.
+#include <glm/glm.hpp>
+
+#include "scene/scene.h"
+#include "shading/shared_types.h"
+
+namespace sl {
+
+// Light counts per type, in the order the light array is sorted (ambient, directional, point, spot).
+struct LightCounts {
+  std::uint32_t ambient = 0, directional = 0, point = 0, spot = 0;
+  std::uint32_t total() const { return ambient + directional + point + spot; }
+  bool operator==(const LightCounts &) const = default;
+};
+
+LightCounts countLights(const Scene &scene);
+
+gpu::GpuLight packLight(const Light &light);
+gpu::GpuMaterial packMaterial(const Material &material);
+
+// The frame block: camera, eye and every light, sorted by type (stable within a type).
+// The scene must have at most gpu::kMaxLights lights (the loader enforces it).
+gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj);
+
+// The same values in double precision, for the exact reference.
+gpud::GpuFrame toDouble(const gpu::GpuFrame &frame);
+gpud::GpuMaterial toDouble(const gpu::GpuMaterial &material);
+
+} // namespace sl

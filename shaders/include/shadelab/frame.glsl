@@ -1,0 +1,38 @@
+#ifndef SHADELAB_FRAME_GLSL
+#define SHADELAB_FRAME_GLSL
+// What every shadelab shader sees: the frame block (camera and light array), the object buffer,
+// the push constants and the light counts as specialization constants, then the shared
+// reflection model. Include after `#extension GL_GOOGLE_include_directive : require`.
+#include "shadelab/config.h"
+#include "shadelab/gpu_types.h"
+
+// Light counts per type are specialization constants, not uniforms: the loops unroll, and
+// lavapipe does not recompile the vertex shader on every bind (../shared/LAVAPIPE.md).
+layout(constant_id = kSpecNumAmbient) const uint numAmbient = 0u;
+layout(constant_id = kSpecNumDirectional) const uint numDirectional = 0u;
+layout(constant_id = kSpecNumPoint) const uint numPoint = 0u;
+layout(constant_id = kSpecNumSpot) const uint numSpot = 0u;
+
+layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
+layout(set = 0, binding = kBindingObjects, std430) readonly buffer ObjectBlock { GpuObject objects[]; };
+
+// Per draw (or dispatch): which object, and for the flat pass how many faces it has.
+layout(push_constant) uniform PushConstants {
+  uint objectIndex;
+  uint faceCount;
+} push;
+
+#define SL_LIGHTS_PARAMS
+#define SL_LIGHT(i) frame.lights[i]
+#define SL_NUM_AMBIENT numAmbient
+#define SL_NUM_DIRECTIONAL numDirectional
+#define SL_NUM_POINT numPoint
+#define SL_NUM_SPOT numSpot
+#include "shadelab/lighting.h"
+#include "shadelab/surface.h"
+
+vec4 clipPosition(mat4 model, vec3 objectPosition) {
+  return frame.viewProj * vec4(toWorldPoint(model, objectPosition), 1.0);
+}
+
+#endif

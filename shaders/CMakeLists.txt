@@ -2,6 +2,7 @@ shadelab_compile_shaders(TARGET shadelab_shaders
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES
     position.vert
+    flat.vert
     flat_faces.comp
     flat.frag
     constant.frag

@@ -11,10 +11,10 @@ layout(set = 0, binding = kBindingFaceColors, std430) writeonly buffer FaceColor
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
-  if (i >= push.faceCount) return;
-  GpuObject obj = objects[push.objectIndex];
+  if (i >= push.object.y) return;
+  GpuObject obj = objects[push.object.x];
   uint face = obj.offsets.x + i;
   vec3 p = toWorldPoint(obj.model, vec3(faces[face].center));
   vec3 n = toWorldNormal(obj.normalMatrix, vec3(faces[face].normal));
-  faceColors[face] = vec4(shadeLights(obj.material, p, n, vec3(frame.eye)), 1.0);
+  faceColors[face] = vec4(shadeLights(push.material, p, n, vec3(frame.eye)), 1.0);
 }

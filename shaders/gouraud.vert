@@ -8,9 +8,9 @@ layout(location = 1) in vec3 inNormal;
 layout(location = 0) out vec3 vColor;
 
 void main() {
-  GpuObject obj = objects[push.objectIndex];
+  GpuObject obj = objects[push.object.x];
   vec3 p = toWorldPoint(obj.model, inPosition);
   vec3 n = toWorldNormal(obj.normalMatrix, inNormal);
-  vColor = shadeLights(obj.material, p, n, vec3(frame.eye));
+  vColor = shadeLights(push.material, p, n, vec3(frame.eye));
   gl_Position = frame.viewProj * vec4(p, 1.0);
 }

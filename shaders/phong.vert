@@ -9,7 +9,7 @@ layout(location = 0) out vec3 vPosition;
 layout(location = 1) out vec3 vNormal;
 
 void main() {
-  GpuObject obj = objects[push.objectIndex];
+  GpuObject obj = objects[push.object.x];
   vPosition = toWorldPoint(obj.model, inPosition);
   vNormal = toWorldNormal(obj.normalMatrix, inNormal);
   gl_Position = frame.viewProj * vec4(vPosition, 1.0);

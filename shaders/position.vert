@@ -1,9 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Position only: for flat shading (colours come per triangle from flat_faces.comp) and the
-// constant-colour floor of the benchmarks.
+// Position only: the constant-colour floor of the benchmarks.
 #include "shadelab/frame.glsl"
 
 layout(location = 0) in vec3 inPosition;
 
-void main() { gl_Position = clipPosition(objects[push.objectIndex].model, inPosition); }
+void main() { gl_Position = clipPosition(objects[push.object.x].model, inPosition); }

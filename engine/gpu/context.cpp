@@ -178,16 +178,9 @@ Result<GpuContext> createContext(const ContextOptions &options) {
 
   VkPhysicalDeviceFeatures supported{};
   vkGetPhysicalDeviceFeatures(c.physicalDevice, &supported);
-  if (!supported.geometryShader) {
-    const std::string name = c.chosen.name;
-    destroyContext(c);
-    // Flat shading reads gl_PrimitiveID in the fragment shader, which needs this feature.
-    return Error{fmt::format("device '{}' lacks the geometryShader feature (needed for flat shading)", name)};
-  }
   c.hasPipelineStatistics = supported.pipelineStatisticsQuery;
   c.hasAnisotropy = supported.samplerAnisotropy;
-  VkPhysicalDeviceFeatures enabled{.geometryShader = VK_TRUE,
-                                   .samplerAnisotropy = supported.samplerAnisotropy,
+  VkPhysicalDeviceFeatures enabled{.samplerAnisotropy = supported.samplerAnisotropy,
                                    .pipelineStatisticsQuery = supported.pipelineStatisticsQuery};
   VkPhysicalDeviceVulkan13Features features13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
                                               .synchronization2 = VK_TRUE,

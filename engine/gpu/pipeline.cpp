@@ -63,7 +63,7 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
     attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, std::uint32_t(offsetof(Vertex, uv))});
   const VkPipelineVertexInputStateCreateInfo vertexInput{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
-      .vertexBindingDescriptionCount = 1,
+      .vertexBindingDescriptionCount = attributes.empty() ? 0u : 1u,
       .pVertexBindingDescriptions = &binding,
       .vertexAttributeDescriptionCount = std::uint32_t(attributes.size()),
       .pVertexAttributeDescriptions = attributes.data()};

@@ -16,7 +16,8 @@ struct SpecConstant {
   std::uint32_t value;
 };
 
-// Vertex inputs, all from binding 0 with the layout of sl::Vertex (scene/mesh.h).
+// Vertex inputs, all from binding 0 with the layout of sl::Vertex (scene/mesh.h); none for shaders
+// that pull their vertices from storage buffers.
 enum VertexInputBits : std::uint32_t {
   kVertexPosition = 1u << 0, // location 0, vec3
   kVertexNormal = 1u << 1,   // location 1, vec3

@@ -29,11 +29,13 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene) {
     gpu::GpuObject g{};
     g.model = model;
     g.normalMatrix = glm::mat4(normalMatrix(model));
-    g.material = packMaterial(scene.materials.at(obj.material));
-    g.offsets = glm::uvec4(std::uint32_t(faces.size()), mesh.triangleCount(), 0, 0);
+    g.offsets = glm::uvec4(std::uint32_t(faces.size()), mesh.triangleCount(), std::uint32_t(indices.size()),
+                           std::uint32_t(vertices.size()));
     objects.push_back(g);
     s.draws.push_back({.objectIndex = i,
                        .method = obj.shading.value_or(scene.output.shading),
+                       .material = packMaterial(scene.materials.at(obj.material)),
+                       .specular = scene.materials.at(obj.material).specularModel,
                        .firstIndex = std::uint32_t(indices.size()),
                        .indexCount = std::uint32_t(mesh.indices.size()),
                        .vertexOffset = std::int32_t(vertices.size()),
@@ -48,8 +50,11 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene) {
     b = createBuffer(c, atLeast16(bytes), usage, MemoryUse::DeviceLocal);
     uploadBuffer(c, b, data, bytes);
   };
-  deviceBuffer(s.vertices, vertices.data(), vertices.size() * sizeof(Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  deviceBuffer(s.indices, indices.data(), indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  // Flat shading reads vertices and indices as storage buffers too (shaders/flat.vert).
+  deviceBuffer(s.vertices, vertices.data(), vertices.size() * sizeof(Vertex),
+               VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  deviceBuffer(s.indices, indices.data(), indices.size() * 4,
+               VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   deviceBuffer(s.faces, faces.data(), faces.size() * sizeof(gpu::GpuFace), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   deviceBuffer(s.objects, objects.data(), objects.size() * sizeof(gpu::GpuObject), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   s.faceColors = createBuffer(c, atLeast16(faces.size() * sizeof(glm::vec4)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -60,13 +65,17 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene) {
       {std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
       {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
       {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
-      {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0}};
+      {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
+      {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
+      {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0}};
   s.descriptorPool = createDescriptorPool(c, bindings, 1);
   s.descriptorSet = allocateDescriptorSet(c, s.descriptorPool, r.setLayout);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, s.frame);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.objects);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaces, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faces);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaceColors, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faceColors);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.vertices);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.indices);
   return s;
 }
 

@@ -16,6 +16,8 @@ namespace sl {
 struct DrawItem {
   std::uint32_t objectIndex;
   ShadingMethod method;       // the object's own, or the scene output's
+  gpu::GpuMaterial material;  // its material, packed (goes into the push constants)
+  SpecularModel specular;     // its material's specular model
   std::uint32_t firstIndex;
   std::uint32_t indexCount;
   std::int32_t vertexOffset;

@@ -17,15 +17,17 @@ PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
 void recordFlatPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const LightCounts &lights,
                     const FrameOptions &o) {
   bool any = false;
+  VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
     if (kindFor(d, o) != PipelineKind::Flat || d.faceCount == 0) continue;
     if (!any) {
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, flatComputePipeline(r, lights));
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.pipelineLayout, 0, 1, &s.descriptorSet, 0,
                               nullptr);
       any = true;
     }
-    const PushConstants push{d.objectIndex, d.faceCount};
+    VkPipeline p = flatComputePipeline(r, lights, d.specular);
+    if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bound = p);
+    const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
     vkCmdDispatch(cmd, (d.faceCount + gpu::kFlatWorkgroupSize - 1) / gpu::kFlatWorkgroupSize, 1, 1);
   }
@@ -89,12 +91,16 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   }
   VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
-    VkPipeline p = graphicsPipeline(r, {kindFor(d, o), lights, target.color.format});
+    const PipelineKind kind = kindFor(d, o);
+    VkPipeline p = graphicsPipeline(r, {kind, lights, d.specular, target.color.format});
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
     vkCmdSetFrontFace(cmd, d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    const PushConstants push{d.objectIndex, d.faceCount};
+    const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
-    vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    if (kind == PipelineKind::Flat) // vertices pulled through the index buffer (shaders/flat.vert)
+      vkCmdDraw(cmd, d.indexCount, 1, d.firstIndex, 0);
+    else
+      vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
   }
   vkCmdEndRendering(cmd);
   endStatistics(cmd, r.statistics);

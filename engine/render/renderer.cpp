@@ -11,8 +11,8 @@ namespace sl {
 
 namespace {
 
-constexpr const char *kShaderFiles[] = {"position.vert", "flat_faces.comp", "flat.frag", "constant.frag",
-                                        "gouraud.vert",  "gouraud.frag",    "phong.vert", "phong.frag"};
+constexpr const char *kShaderFiles[] = {"position.vert", "flat.vert",    "flat_faces.comp", "flat.frag", "constant.frag",
+                                        "gouraud.vert",  "gouraud.frag", "phong.vert",      "phong.frag"};
 
 std::vector<DescriptorBinding> setBindings() {
   const VkShaderStageFlags all = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
@@ -20,19 +20,22 @@ std::vector<DescriptorBinding> setBindings() {
           {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, all},
           {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
           {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-           VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
+           VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT},
+          {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+          {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}};
 }
 
-std::vector<SpecConstant> lightSpecialization(const LightCounts &l) {
-  return {{std::uint32_t(gpu::kSpecNumAmbient), l.ambient},
-          {std::uint32_t(gpu::kSpecNumDirectional), l.directional},
-          {std::uint32_t(gpu::kSpecNumPoint), l.point},
-          {std::uint32_t(gpu::kSpecNumSpot), l.spot}};
+std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
+  return {{std::uint32_t(gpu::kSpecNumAmbient), k.lights.ambient},
+          {std::uint32_t(gpu::kSpecNumDirectional), k.lights.directional},
+          {std::uint32_t(gpu::kSpecNumPoint), k.lights.point},
+          {std::uint32_t(gpu::kSpecNumSpot), k.lights.spot},
+          {std::uint32_t(gpu::kSpecSpecularModel), std::uint32_t(k.specular)}};
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
-  return fmt::format("{}{} a{} d{} p{} s{}", toString(k.kind), suffix, k.lights.ambient, k.lights.directional,
-                     k.lights.point, k.lights.spot);
+  return fmt::format("{}{} a{} d{} p{} s{} {}", toString(k.kind), suffix, k.lights.ambient, k.lights.directional,
+                     k.lights.point, k.lights.spot, k.specular == SpecularModel::Blinn ? "blinn" : "phong");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -74,7 +77,7 @@ Result<Renderer> createRenderer(const GpuContext &c) {
     r.shaders[file] = createShaderModule(c, *code);
   }
   r.setLayout = createDescriptorSetLayout(c, setBindings());
-  r.pipelineLayout = createPipelineLayout(c, r.setLayout, sizeof(PushConstants));
+  r.pipelineLayout = createPipelineLayout(c, r.setLayout, sizeof(gpu::GpuDrawConstants));
   const VkPipelineCacheCreateInfo cacheInfo{.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
   VK_CHECK(vkCreatePipelineCache(c.device, &cacheInfo, nullptr, &r.pipelineCache));
   r.samplers = createSamplerSet(c);
@@ -106,12 +109,16 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
   GraphicsPipelineDesc desc;
   desc.layout = r.pipelineLayout;
   desc.colorFormat = key.colorFormat;
-  desc.specialization = lightSpecialization(key.lights);
+  desc.specialization = specialization(key);
   switch (key.kind) {
   case PipelineKind::Flat:
+    desc.vertexShader = r.shaders.at("flat.vert"); // pulls its vertices from storage buffers
+    desc.fragmentShader = r.shaders.at("flat.frag");
+    desc.vertexInputs = 0;
+    break;
   case PipelineKind::Constant:
     desc.vertexShader = r.shaders.at("position.vert");
-    desc.fragmentShader = r.shaders.at(key.kind == PipelineKind::Flat ? "flat.frag" : "constant.frag");
+    desc.fragmentShader = r.shaders.at("constant.frag");
     desc.vertexInputs = kVertexPosition;
     break;
   case PipelineKind::Gouraud:
@@ -130,12 +137,12 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
   return p;
 }
 
-VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights) {
-  const PipelineVariantKey key{PipelineKind::Flat, lights, VK_FORMAT_UNDEFINED};
+VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular) {
+  const PipelineVariantKey key{PipelineKind::Flat, lights, specular, VK_FORMAT_UNDEFINED};
   if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end()) return it->second;
   const auto t0 = std::chrono::steady_clock::now();
   VkPipeline p = createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"), r.pipelineLayout,
-                                       lightSpecialization(lights), r.pipelineCache);
+                                       specialization(key), r.pipelineCache);
   r.creations.push_back({variantName(key, "-faces"), msSince(t0)});
   r.flatComputePipelines[key] = p;
   return p;

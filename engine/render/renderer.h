@@ -26,13 +26,16 @@ enum class PipelineKind : std::uint32_t { Flat, Gouraud, Phong, Constant };
 const char *toString(PipelineKind kind);
 PipelineKind toPipelineKind(ShadingMethod method);
 
+// Everything that selects a pipeline's code: the specialization constants and the target format.
 struct PipelineVariantKey {
   PipelineKind kind;
   LightCounts lights;
-  VkFormat colorFormat;
+  SpecularModel specular;
+  VkFormat colorFormat; // VK_FORMAT_UNDEFINED for the flat compute pass
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
-      return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point, k.lights.spot, k.colorFormat);
+      return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point, k.lights.spot, k.specular,
+                        k.colorFormat);
     };
     return t(*this) < t(o);
   }
@@ -40,7 +43,7 @@ struct PipelineVariantKey {
 
 // One entry per pipeline the renderer created, for --explain and the benchmarks.
 struct PipelineCreation {
-  std::string name; // e.g. "phong a1 d1 p2 s0 rgba32f"
+  std::string name; // e.g. "phong a1 d1 p2 s0 blinn"
   double milliseconds;
 };
 
@@ -51,7 +54,7 @@ struct Renderer {
   VkPipelineCache pipelineCache = VK_NULL_HANDLE;
   std::map<std::string, VkShaderModule> shaders; // by file name, e.g. "phong.frag"
   std::map<PipelineVariantKey, VkPipeline> graphicsPipelines;
-  std::map<PipelineVariantKey, VkPipeline> flatComputePipelines; // colorFormat unused (0)
+  std::map<PipelineVariantKey, VkPipeline> flatComputePipelines;
   std::vector<PipelineCreation> creations;
   SamplerSet samplers;
   FrameCommands frame;
@@ -59,16 +62,11 @@ struct Renderer {
   StatisticsQuery statistics;
 };
 
-struct PushConstants {
-  std::uint32_t objectIndex;
-  std::uint32_t faceCount;
-};
-
 Result<Renderer> createRenderer(const GpuContext &context);
 void destroyRenderer(Renderer &renderer); // waits for the device first
 
 // The pipeline for a variant, created on first use.
 VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key);
-VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights);
+VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular);
 
 } // namespace sl

@@ -14,6 +14,8 @@
 #define SL_NUM_DIRECTIONAL frame.lightCounts.y
 #define SL_NUM_POINT frame.lightCounts.z
 #define SL_NUM_SPOT frame.lightCounts.w
+#define SL_AMBIENT_SUM vec3(frame.ambientSum)
+#define SL_SPECULAR_MODEL(m) uint(m.diffuse.w)
 
 namespace sl::shading {
 using namespace sl::gpu;
@@ -40,3 +42,5 @@ using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
 #undef SL_NUM_DIRECTIONAL
 #undef SL_NUM_POINT
 #undef SL_NUM_SPOT
+#undef SL_AMBIENT_SUM
+#undef SL_SPECULAR_MODEL

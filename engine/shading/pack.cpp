@@ -47,6 +47,9 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   f.eye = glm::vec4(scene.camera.position, 1.0f);
   const LightCounts c = countLights(scene);
   f.lightCounts = glm::uvec4(c.ambient, c.directional, c.point, c.spot);
+  glm::vec3 ambient(0.0f);
+  for (const Light &l : scene.lights) ambient += l.ambient;
+  f.ambientSum = glm::vec4(ambient, 0.0f);
   std::uint32_t next = 0;
   for (LightType type : {LightType::Ambient, LightType::Directional, LightType::Point, LightType::Spot})
     for (const Light &l : scene.lights)
@@ -69,6 +72,7 @@ gpud::GpuFrame toDouble(const gpu::GpuFrame &f) {
   gpud::GpuFrame g{};
   g.viewProj = glm::dmat4(f.viewProj);
   g.eye = d(f.eye);
+  g.ambientSum = d(f.ambientSum);
   g.lightCounts = f.lightCounts;
   for (std::uint32_t i = 0; i < gpu::kMaxLights; ++i) g.lights[i] = toDouble(f.lights[i]);
   return g;

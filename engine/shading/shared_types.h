@@ -41,11 +41,13 @@ namespace sl::gpu {
 static_assert(sizeof(GpuLight) == 96);
 static_assert(offsetof(GpuLight, attenuation) == 80);
 static_assert(sizeof(GpuMaterial) == 48);
-static_assert(sizeof(GpuObject) == 192);
-static_assert(offsetof(GpuObject, material) == 128);
-static_assert(offsetof(GpuObject, offsets) == 176);
+static_assert(sizeof(GpuObject) == 144);
+static_assert(offsetof(GpuObject, offsets) == 128);
+static_assert(sizeof(GpuDrawConstants) == 64);
+static_assert(offsetof(GpuDrawConstants, material) == 16);
 static_assert(sizeof(GpuFace) == 32);
-static_assert(offsetof(GpuFrame, lights) == 96);
-static_assert(sizeof(GpuFrame) == 96 + 96 * kMaxLights);
+static_assert(offsetof(GpuFrame, lightCounts) == 96);
+static_assert(offsetof(GpuFrame, lights) == 112);
+static_assert(sizeof(GpuFrame) == 112 + 96 * kMaxLights);
 static_assert(sizeof(GpuFrame) <= 65536, "must fit lavapipe's maxUniformBufferRange");
 } // namespace sl::gpu

@@ -24,12 +24,18 @@ const int kBindingFrame = 0;   // uniform GpuFrame: camera and the light array
 const int kBindingObjects = 1; // storage GpuObject[]: transforms and materials
 const int kBindingFaces = 2;   // storage GpuFace[]: object-space centroid and normal per triangle
 const int kBindingFaceColors = 3; // storage vec4[]: flat shading's colour per triangle
+const int kBindingVertices = 4;   // storage float[]: the vertex buffer, pulled by flat shading
+const int kBindingIndices = 5;    // storage uint[]: the index buffer, pulled by flat shading
+
+// Floats per sl::Vertex (position 3, normal 3, uv 2), for vertex pulling.
+const uint kVertexFloats = 8u;
 
 // Specialization constant ids.
 const int kSpecNumAmbient = 0;
 const int kSpecNumDirectional = 1;
 const int kSpecNumPoint = 2;
 const int kSpecNumSpot = 3;
+const int kSpecSpecularModel = 4; // kSpecularPhong or kSpecularBlinn
 
 // Workgroup size of the flat-shading compute pass (one invocation per triangle).
 const uint kFlatWorkgroupSize = 64u;

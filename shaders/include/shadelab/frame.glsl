@@ -12,15 +12,14 @@ layout(constant_id = kSpecNumAmbient) const uint numAmbient = 0u;
 layout(constant_id = kSpecNumDirectional) const uint numDirectional = 0u;
 layout(constant_id = kSpecNumPoint) const uint numPoint = 0u;
 layout(constant_id = kSpecNumSpot) const uint numSpot = 0u;
+// The material's specular model: one model's code per pipeline, no per-pixel branch.
+layout(constant_id = kSpecSpecularModel) const uint specularModel = kSpecularPhong;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
 layout(set = 0, binding = kBindingObjects, std430) readonly buffer ObjectBlock { GpuObject objects[]; };
 
-// Per draw (or dispatch): which object, and for the flat pass how many faces it has.
-layout(push_constant) uniform PushConstants {
-  uint objectIndex;
-  uint faceCount;
-} push;
+// Per draw (or dispatch): which object, how many faces it has, and its material.
+layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 
 #define SL_LIGHTS_PARAMS
 #define SL_LIGHT(i) frame.lights[i]
@@ -28,6 +27,8 @@ layout(push_constant) uniform PushConstants {
 #define SL_NUM_DIRECTIONAL numDirectional
 #define SL_NUM_POINT numPoint
 #define SL_NUM_SPOT numSpot
+#define SL_AMBIENT_SUM vec3(frame.ambientSum)
+#define SL_SPECULAR_MODEL(m) specularModel
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
 

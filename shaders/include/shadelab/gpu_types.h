@@ -24,8 +24,15 @@ struct GpuMaterial {
 struct GpuObject {
   mat4 model;        // object -> world
   mat4 normalMatrix; // inverse-transpose of model's upper 3×3, in the upper 3×3; the rest identity
+  uvec4 offsets;     // x: first face in the face buffers; y: face count; z: first index in the
+                     // index buffer; w: vertex offset (added to every index)
+};
+
+// Push constants of every draw and dispatch. The material lives here rather than in the object
+// buffer: lavapipe reads push constants as scalars, while a storage-buffer read per fragment costs.
+struct GpuDrawConstants {
+  uvec4 object; // x: object index; y: face count; zw: unused
   GpuMaterial material;
-  uvec4 offsets;     // x: first face in the face buffers; y: face count; zw: unused
 };
 
 // One triangle for flat shading, in object space; computed on the CPU so that the result does not
@@ -37,8 +44,9 @@ struct GpuFace {
 
 struct GpuFrame {
   mat4 viewProj;   // world -> Vulkan clip space (y down, depth 0..1)
-  vec4 eye;        // xyz: camera position
-  uvec4 lightCounts; // ambient, directional, point, spot: informative; shaders use spec constants
+  vec4 eye;          // xyz: camera position
+  vec4 ambientSum;   // rgb: Σ Ia over every light (the ambient term is ka·Σ Ia)
+  uvec4 lightCounts; // ambient, directional, point, spot (shaders use specialization constants)
   GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot
 };
 

@@ -1,10 +1,18 @@
 #ifndef SHADELAB_LIGHTING_H
 #define SHADELAB_LIGHTING_H
 // The reflection model, written once and compiled both as GLSL (the three pipelines) and as C++
-// (the CPU reference, engine/shading/lighting.h). It uses only the common subset of GLSL and GLM:
+// (the CPU references, engine/shading/lighting.h). It uses only the common subset of GLSL and GLM:
 // value parameters, `real(x)` literals, built-ins GLM names the same, no swizzles.
 //
 //   I = Σ_lights [ ka·Ia + f·spot·(kd·Id·max(l·n, 0) + ks·Is·(r·o)^α) ],  r = 2n(l·n) − l
+//
+// evaluated in the algebraically identical, cheaper order
+//
+//   I = ka·(Σ Ia) + kd·Σ f·spot·Id·max(l·n, 0) + ks·Σ f·spot·Is·(r·o)^α,
+//   r·o = 2(n·l)(n·o) − l·o
+//
+// where Σ Ia is summed once per frame on the CPU (GpuFrame.ambientSum): per pixel and light that
+// saves the colour products, which on lavapipe are a third of the cost.
 //
 // All vectors are in world space. n: unit surface normal; o: unit vector from the surface point to
 // the eye; l: unit vector from the surface point to the light. Every edge case that GLSL leaves
@@ -15,8 +23,10 @@
 //   SL_FN              function prefix (`inline` in C++, empty in GLSL)
 //   real               the scalar type (float in GLSL; float or double in C++)
 //   SL_LIGHTS_PARAMS   extra parameters of shadeLights (empty in GLSL, the frame in C++)
-//   SL_LIGHT(i)        the i-th GpuLight
-//   SL_NUM_AMBIENT, SL_NUM_DIRECTIONAL, SL_NUM_POINT, SL_NUM_SPOT   light counts per type
+//   SL_LIGHT(i)        the i-th GpuLight;  SL_AMBIENT_SUM  Σ Ia as a vec3
+//   SL_NUM_DIRECTIONAL, SL_NUM_POINT, SL_NUM_SPOT   light counts per type
+//   SL_SPECULAR_MODEL(m)  kSpecularPhong or kSpecularBlinn for material m (a specialization
+//                      constant in GLSL, so each pipeline holds one model's code)
 #ifndef SL_FN
 #define SL_FN
 #define real float
@@ -37,27 +47,16 @@ SL_FN vec3 safeNormalize(vec3 v, vec3 fallback) {
 // base^α for the specular term. base ≤ 0 gives 0 (no pow of a negative: NaN); α = 0 gives 1 where
 // base > 0 and 0 elsewhere (no 0^0); base is clamped to 1 so that |n| > 1 cannot overshoot.
 SL_FN real specularPower(real base, real shininess) {
-  real b = clamp(base, real(0), real(1));
+  real b = min(base, real(1));
   return b > real(0) ? pow(b, shininess) : real(0);
 }
 
-SL_FN vec3 ambientTerm(GpuMaterial m, GpuLight light) {
-  return vec3(m.ambient) * vec3(light.ambient);
-}
-
-// kd·Id·max(l·n, 0) + ks·Is·spec; the specular term is 0 where the light is behind the surface.
-SL_FN vec3 diffuseSpecular(GpuMaterial m, GpuLight light, vec3 n, vec3 l, vec3 o) {
-  real ndotl = dot(n, l);
-  real base;
-  if (m.diffuse.w == real(kSpecularBlinn)) {
-    base = dot(n, safeNormalize(l + o, n));
-  } else {
-    vec3 r = real(2) * ndotl * n - l;
-    base = dot(r, o);
-  }
-  real spec = ndotl > real(0) ? specularPower(base, m.ambient.w) : real(0);
-  return vec3(m.diffuse) * vec3(light.diffuse) * max(ndotl, real(0)) +
-         vec3(m.specular) * vec3(light.specular) * spec;
+// The specular factor (r·o)^α (Phong) or (n·h)^α (Blinn); 0 where the light is behind the
+// surface (n·l ≤ 0), so no highlight leaks onto the unlit side.
+SL_FN real specularFactor(uint model, real shininess, vec3 n, vec3 l, vec3 o, real ndotl, real ndoto) {
+  real base = model == kSpecularBlinn ? dot(n, safeNormalize(l + o, n))
+                                      : real(2) * ndotl * ndoto - dot(l, o);
+  return ndotl > real(0) ? specularPower(base, shininess) : real(0);
 }
 
 // f = 1/(a + b·d + c·d²), the denominator clamped away from 0 (a = b = 0 at d → 0).
@@ -77,37 +76,55 @@ SL_FN real spotFactor(GpuLight light, vec3 l) {
   return spotDot >= light.direction.w ? falloff : real(0);
 }
 
-SL_FN vec3 shadeDirectional(GpuMaterial m, GpuLight light, vec3 n, vec3 o) {
-  vec3 l = -vec3(light.direction);
-  return ambientTerm(m, light) + diffuseSpecular(m, light, n, l, o);
+// Running sums over the lights of f·spot·Id·max(l·n, 0) and f·spot·Is·spec.
+struct LightSums {
+  vec3 diffuse;
+  vec3 specular;
+};
+
+// Adds one light arriving from unit direction l, `d` away (attenuated and cone-tested only when
+// `local`, resp. `spot`). Lights behind the surface (n·l ≤ 0) add nothing, so their attenuation
+// and specular terms are skipped: on lavapipe a branch that a whole SIMD group skips costs nothing,
+// and about half of a closed object faces away from each light.
+SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec3 l, vec3 o, real ndoto, real d,
+                         bool local, bool spot) {
+  real ndotl = dot(n, l);
+  if (ndotl > real(0)) {
+    real f = local ? attenuationFactor(light, d) : real(1);
+    if (spot) f *= spotFactor(light, l);
+    real spec = specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto);
+    s.diffuse += (f * ndotl) * vec3(light.diffuse);
+    s.specular += (f * spec) * vec3(light.specular);
+  }
+  return s;
 }
 
 // Point and spot lights share this: `spot` selects the cone test.
-SL_FN vec3 shadeLocal(GpuMaterial m, GpuLight light, vec3 p, vec3 n, vec3 o, bool spot) {
+SL_FN LightSums addLocalLight(LightSums s, GpuLight light, GpuMaterial m, vec3 p, vec3 n, vec3 o, real ndoto,
+                              bool spot) {
   vec3 toLight = vec3(light.position) - p;
   real d2 = max(dot(toLight, toLight), kMinLightDistance * kMinLightDistance);
   real invD = inversesqrt(d2);
-  vec3 l = toLight * invD;
-  real d = d2 * invD;
-  real f = attenuationFactor(light, d);
-  if (spot) f *= spotFactor(light, l);
-  return ambientTerm(m, light) + f * diffuseSpecular(m, light, n, l, o);
+  return addLight(s, light, m, n, toLight * invD, o, ndoto, d2 * invD, true, spot);
 }
 
 // The whole model at surface point p (world space) with unit normal n, seen from `eye`.
-// Lights are summed in array order, by type.
+// Lights are summed in array order, by type (ambient lights only contribute to Σ Ia).
 SL_FN vec3 shadeLights(GpuMaterial m, vec3 p, vec3 n, vec3 eye SL_LIGHTS_PARAMS) {
   vec3 o = safeNormalize(eye - p, n);
-  vec3 c = vec3(real(0));
-  uint first = 0u;
-  for (uint i = 0u; i < SL_NUM_AMBIENT; ++i) c += ambientTerm(m, SL_LIGHT(first + i));
-  first += SL_NUM_AMBIENT;
-  for (uint i = 0u; i < SL_NUM_DIRECTIONAL; ++i) c += shadeDirectional(m, SL_LIGHT(first + i), n, o);
+  real ndoto = dot(n, o);
+  LightSums s;
+  s.diffuse = vec3(real(0));
+  s.specular = vec3(real(0));
+  uint first = SL_NUM_AMBIENT;
+  for (uint i = 0u; i < SL_NUM_DIRECTIONAL; ++i)
+    s = addLight(s, SL_LIGHT(first + i), m, n, -vec3(SL_LIGHT(first + i).direction), o, ndoto, real(0), false,
+                 false);
   first += SL_NUM_DIRECTIONAL;
-  for (uint i = 0u; i < SL_NUM_POINT; ++i) c += shadeLocal(m, SL_LIGHT(first + i), p, n, o, false);
+  for (uint i = 0u; i < SL_NUM_POINT; ++i) s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, false);
   first += SL_NUM_POINT;
-  for (uint i = 0u; i < SL_NUM_SPOT; ++i) c += shadeLocal(m, SL_LIGHT(first + i), p, n, o, true);
-  return c;
+  for (uint i = 0u; i < SL_NUM_SPOT; ++i) s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, true);
+  return vec3(m.ambient) * SL_AMBIENT_SUM + vec3(m.diffuse) * s.diffuse + vec3(m.specular) * s.specular;
 }
 
 #endif

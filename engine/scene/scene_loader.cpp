@@ -1,0 +1,739 @@
+#include "scene/scene_loader.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <span>
+#include <sstream>
+#include <unordered_set>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace sl {
+namespace {
+
+// ordered_json keeps the file's order, so materials keep their order and the first bad field in the
+// file is the one reported.
+using Json = nlohmann::ordered_json;
+using Fields = std::span<const std::string_view>;
+
+// Thrown while reading, caught at the API boundary (parseScene) and turned into an Error.
+struct LoadError {
+  std::string path; // e.g. "lights[2].attenuation"; empty for the whole file
+  std::string problem;
+};
+
+[[noreturn]] void fail(std::string path, std::string problem) {
+  throw LoadError{std::move(path), std::move(problem)};
+}
+
+// ---- field paths -------------------------------------------------------------------------------
+
+bool isPlainKey(std::string_view key) {
+  return !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+}
+
+// `parent.key`, or `parent["odd key"]` for keys that would make the path ambiguous.
+std::string keyPath(std::string_view parent, std::string_view key) {
+  if (!isPlainKey(key)) return fmt::format("{}[{}]", parent, Json(std::string(key)).dump());
+  return parent.empty() ? std::string(key) : fmt::format("{}.{}", parent, key);
+}
+
+std::string indexPath(std::string_view parent, std::size_t index) {
+  return fmt::format("{}[{}]", parent, index);
+}
+
+// Follows the parser's events to know the path of the value being parsed: duplicate keys (which
+// nlohmann would silently collapse) and number overflow (which it reports without a position) are
+// then reported with their field path.
+class ParsePath {
+public:
+  bool onEvent(Json::parse_event_t event, const Json &parsed) {
+    using E = Json::parse_event_t;
+    switch (event) {
+    case E::object_start:
+    case E::array_start:
+      elementStarted();
+      frames_.push_back({event == E::array_start, 0, {}, {}});
+      break;
+    case E::object_end:
+    case E::array_end:
+      frames_.pop_back();
+      break;
+    case E::key: {
+      Frame &top = frames_.back();
+      top.key = parsed.get<std::string>();
+      if (!top.keys.insert(top.key).second) fail(currentValuePath(), "duplicate field");
+      break;
+    }
+    case E::value:
+      elementStarted();
+      break;
+    }
+    return true;
+  }
+
+  // The path of the value the parser is at: the current key of the innermost object, or the next
+  // element of the innermost array.
+  std::string currentValuePath() const {
+    std::string path;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame &f = frames_[i];
+      // An enclosing array's element has been counted when it started; the innermost array's
+      // element being parsed has not.
+      const std::size_t index = i + 1 < frames_.size() ? f.elements - 1 : f.elements;
+      path = f.array ? indexPath(path, index) : keyPath(path, f.key);
+    }
+    return path;
+  }
+
+private:
+  struct Frame {
+    bool array;
+    std::size_t elements; // arrays: elements started so far
+    std::string key;      // objects: the key last read
+    std::unordered_set<std::string> keys;
+  };
+
+  void elementStarted() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().elements;
+  }
+  std::vector<Frame> frames_;
+};
+
+// ---- describing values in messages -------------------------------------------------------------
+
+std::string number(double v) { return fmt::format("{}", v); }
+
+std::string describe(const Json &j) {
+  switch (j.type()) {
+  case Json::value_t::null:
+    return "null";
+  case Json::value_t::boolean:
+    return j.get<bool>() ? "true" : "false";
+  case Json::value_t::string:
+    return fmt::format("the string {}", j.dump());
+  case Json::value_t::array:
+    return fmt::format("an array of {} element{}", j.size(), j.size() == 1 ? "" : "s");
+  case Json::value_t::object:
+    return "an object";
+  case Json::value_t::number_integer:
+  case Json::value_t::number_unsigned:
+  case Json::value_t::number_float:
+    return j.dump();
+  default:
+    return j.type_name();
+  }
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean 'x'?" when one candidate is within two edits, else "".
+template <class Names> std::string suggestion(std::string_view name, const Names &candidates) {
+  std::string_view best;
+  std::size_t bestDistance = 3;
+  for (std::string_view c : candidates) {
+    const std::size_t d = editDistance(name, c);
+    if (d < bestDistance) best = c, bestDistance = d;
+  }
+  return best.empty() ? std::string() : fmt::format("; did you mean '{}'?", best);
+}
+
+std::string joinNames(Fields names) {
+  std::string out;
+  for (std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
+// ---- a JSON value with its path ----------------------------------------------------------------
+
+struct Node {
+  const Json *json;
+  std::string path;
+  const Json &operator*() const { return *json; }
+  const Json *operator->() const { return json; }
+};
+
+std::optional<Node> member(const Node &object, std::string_view key) {
+  auto it = object->find(std::string(key));
+  if (it == object->end()) return std::nullopt;
+  return Node{&*it, keyPath(object.path, key)};
+}
+
+Node element(const Node &array, std::size_t index) {
+  return Node{&(*array)[index], indexPath(array.path, index)};
+}
+
+void expectObject(const Node &n) {
+  if (!n->is_object()) fail(n.path, "must be an object, got " + describe(*n));
+}
+
+void expectArray(const Node &n) {
+  if (!n->is_array()) fail(n.path, "must be an array, got " + describe(*n));
+}
+
+// Every key of `object` must be in `allowed`. A key in `known` but not `allowed` belongs to another
+// variant (light or mesh type) and is reported as not applying to `variant`.
+void checkFields(const Node &object, Fields allowed, Fields known = {},
+                 std::string_view variant = {}) {
+  auto contains = [](Fields set, std::string_view key) {
+    return std::find(set.begin(), set.end(), key) != set.end();
+  };
+  for (auto it = object->begin(); it != object->end(); ++it) {
+    const std::string &key = it.key();
+    if (contains(allowed, key)) continue;
+    const std::string path = keyPath(object.path, key);
+    if (contains(known, key)) fail(path, fmt::format("does not apply to {}", variant));
+    std::string hint = suggestion(key, allowed);
+    if (hint.empty()) hint = fmt::format("; expected one of: {}", joinNames(allowed));
+    fail(path, "unknown field" + hint);
+  }
+}
+
+// ---- scalars -----------------------------------------------------------------------------------
+
+double readNumber(const Node &n) {
+  if (!n->is_number()) fail(n.path, "must be a number, got " + describe(*n));
+  const double v = n->get<double>();
+  if (!std::isfinite(v)) fail(n.path, "must be a finite number, got " + number(v));
+  return v;
+}
+
+// A number that is stored as a float: it must stay finite when narrowed.
+double readFloatValue(const Node &n) {
+  const double v = readNumber(n);
+  if (std::fabs(v) > double(FLT_MAX))
+    fail(n.path, fmt::format("is out of range of a 32-bit float (|x| ≤ {}), got {}", FLT_MAX, v));
+  return v;
+}
+
+float readFloat(const Node &n) { return float(readFloatValue(n)); }
+
+float readFloatAtLeast(const Node &n, double min) {
+  const double v = readFloatValue(n);
+  if (!(v >= min)) fail(n.path, fmt::format("must be ≥ {}, got {}", min, v));
+  return float(v);
+}
+
+float readPositive(const Node &n) {
+  const double v = readFloatValue(n);
+  if (!(v > 0.0)) fail(n.path, fmt::format("must be > 0, got {}", v));
+  if (float(v) == 0.0f) fail(n.path, fmt::format("is too small for a 32-bit float, got {}", v));
+  return float(v);
+}
+
+// An integer, saturated to the int64 range so that the range check reports huge values.
+std::int64_t readInteger(const Node &n) {
+  if (n->is_number_unsigned()) {
+    const std::uint64_t u = n->get<std::uint64_t>();
+    return u > std::uint64_t(INT64_MAX) ? INT64_MAX : std::int64_t(u);
+  }
+  if (n->is_number_integer()) return n->get<std::int64_t>();
+  if (n->is_number_float()) {
+    // A float with an integral value (e.g. 800.0 from a tool that writes every number as a float)
+    // is accepted.
+    const double v = n->get<double>();
+    if (std::isfinite(v) && v == std::floor(v)) {
+      if (v >= 9.2e18) return INT64_MAX;
+      if (v <= -9.2e18) return INT64_MIN;
+      return std::int64_t(v);
+    }
+  }
+  fail(n.path, "must be an integer, got " + describe(*n));
+}
+
+std::uint32_t readIntegerIn(const Node &n, std::int64_t min, std::int64_t max) {
+  // The message shows the number as written, not as saturated.
+  const std::int64_t v = readInteger(n);
+  if (v < min) fail(n.path, fmt::format("must be ≥ {}, got {}", min, n->dump()));
+  if (v > max) fail(n.path, fmt::format("must be ≤ {}, got {}", max, n->dump()));
+  return std::uint32_t(v);
+}
+
+std::string readString(const Node &n) {
+  if (!n->is_string()) fail(n.path, "must be a string, got " + describe(*n));
+  return n->get<std::string>();
+}
+
+const char *toString(SpecularModel model) {
+  return model == SpecularModel::Blinn ? "blinn" : "phong";
+}
+
+// A string naming one of `values` (by toString).
+template <class Enum, std::size_t N>
+Enum readEnum(const Node &n, const std::array<Enum, N> &values, std::string_view what) {
+  const std::string name = readString(n);
+  std::string expected;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (name == toString(values[i])) return values[i];
+    expected += fmt::format("{}{}", i == 0 ? "" : i + 1 == N ? " or " : ", ", toString(values[i]));
+  }
+  fail(n.path, fmt::format("unknown {} '{}'; expected {}", what, name, expected));
+}
+
+constexpr std::array kLightTypes = {LightType::Ambient, LightType::Directional, LightType::Point,
+                                    LightType::Spot};
+constexpr std::array kMeshTypes = {MeshType::Sphere, MeshType::Icosphere, MeshType::Plane,
+                                   MeshType::Cube,   MeshType::Cylinder,  MeshType::Cone,
+                                   MeshType::Torus};
+constexpr std::array kShadingMethods = {ShadingMethod::Flat, ShadingMethod::Gouraud,
+                                        ShadingMethod::Phong};
+constexpr std::array kSpecularModels = {SpecularModel::Phong, SpecularModel::Blinn};
+
+// ---- arrays ------------------------------------------------------------------------------------
+
+// A JSON array of exactly N elements, each read by `read(Node)`.
+template <std::size_t N, class Read>
+auto readArray(const Node &n, std::string_view what, Read read) {
+  if (!n->is_array() || n->size() != N)
+    fail(n.path, fmt::format("must be an array of {} {}, got {}", N, what, describe(*n)));
+  std::array<decltype(read(element(n, 0))), N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = read(element(n, i));
+  return out;
+}
+
+glm::vec3 readVec3(const Node &n) {
+  const auto a = readArray<3>(n, "numbers", readFloat);
+  return {a[0], a[1], a[2]};
+}
+
+// Linear RGB, each channel ≥ 0 (no upper bound: intensities and coefficients may exceed 1).
+glm::vec3 readColor(const Node &n) {
+  const auto a =
+      readArray<3>(n, "numbers (r, g, b)", [](const Node &c) { return readFloatAtLeast(c, 0.0); });
+  return {a[0], a[1], a[2]};
+}
+
+// Normalised in double precision; a zero vector has no direction.
+glm::vec3 readDirection(const Node &n) {
+  const glm::dvec3 d(readVec3(n));
+  const double length = glm::length(d);
+  if (!(length > 0.0) || !std::isfinite(length)) fail(n.path, "must not be zero-length");
+  return glm::vec3(d / length);
+}
+
+// ---- sections ----------------------------------------------------------------------------------
+
+// The fields each object of the format may have.
+constexpr std::string_view kSceneFields[] = {"comment", "camera",    "output",
+                                             "lights",  "materials", "objects"};
+constexpr std::string_view kCameraFields[] = {"position", "target", "up", "fov_y", "near", "far"};
+constexpr std::string_view kOutputFields[] = {"width", "height", "shading", "background"};
+constexpr std::string_view kMaterialFields[] = {"ambient", "diffuse", "specular", "shininess",
+                                                "specular_model"};
+constexpr std::string_view kObjectFields[] = {"name",     "mesh",  "material", "position",
+                                              "rotation", "scale", "shading"};
+// Lights: `ambient` (Ia) applies to every type; the spot light has every other field.
+constexpr std::string_view kAmbientLightFields[] = {"name", "type", "ambient"};
+constexpr std::string_view kDirectionalLightFields[] = {"name",    "type",     "ambient",
+                                                        "diffuse", "specular", "direction"};
+constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambient",    "diffuse",
+                                                  "specular", "position", "attenuation"};
+constexpr std::string_view kSpotLightFields[] = {"name",     "type",     "ambient",   "diffuse",
+                                                 "specular", "position", "direction", "attenuation",
+                                                 "cutoff",   "exponent"};
+// Meshes: each type reads its own subset of these.
+constexpr std::string_view kMeshFields[] = {"type", "radius",   "tube",  "height",
+                                            "size", "segments", "rings", "subdivisions"};
+constexpr std::string_view kSphereFields[] = {"type", "radius", "segments", "rings"};
+constexpr std::string_view kIcosphereFields[] = {"type", "radius", "subdivisions"};
+constexpr std::string_view kPlaneFields[] = {"type", "size", "subdivisions"};
+constexpr std::string_view kCubeFields[] = {"type", "size"};
+constexpr std::string_view kCylinderFields[] = {"type", "radius", "height", "segments"};
+constexpr std::string_view kTorusFields[] = {"type", "radius", "tube", "segments", "rings"};
+
+Camera readCamera(const Node &n) {
+  expectObject(n);
+  checkFields(n, kCameraFields);
+  Camera camera;
+  if (auto f = member(n, "position")) camera.position = readVec3(*f);
+  if (auto f = member(n, "target")) camera.target = readVec3(*f);
+  if (auto f = member(n, "up")) camera.up = readVec3(*f);
+  if (auto f = member(n, "fov_y")) {
+    const double fov = readNumber(*f);
+    if (!(fov > 0.0)) fail(f->path, fmt::format("must be > 0, got {}", fov));
+    if (!(fov < 180.0)) fail(f->path, fmt::format("must be < 180, got {}", fov));
+    camera.fovYDegrees = float(fov);
+  }
+  if (auto f = member(n, "near")) camera.nearPlane = readPositive(*f);
+  if (auto f = member(n, "far")) camera.farPlane = readFloat(*f);
+  if (!(camera.farPlane > camera.nearPlane))
+    fail(keyPath(n.path, "far"),
+         fmt::format("must be > near ({}), got {}", camera.nearPlane, camera.farPlane));
+
+  // In double, relative to the magnitudes involved, so that a view direction lost to float
+  // rounding is caught too.
+  const glm::dvec3 position(camera.position), forward = glm::dvec3(camera.target) - position;
+  const double scale =
+      std::max({1.0, glm::length(position), glm::length(glm::dvec3(camera.target))});
+  if (!(glm::length(forward) > 1e-6 * scale))
+    fail(keyPath(n.path, "target"), "must differ from camera.position");
+  const glm::dvec3 up(camera.up);
+  if (!(glm::length(up) > 0.0)) fail(keyPath(n.path, "up"), "must not be zero-length");
+  const double sinAngle =
+      glm::length(glm::cross(up, forward)) / (glm::length(up) * glm::length(forward));
+  if (!(sinAngle > 1e-4))
+    fail(keyPath(n.path, "up"),
+         fmt::format("must not be parallel to the view direction (target − position){}",
+                     member(n, "up") ? "" : "; the default [0, 1, 0] is, so give one"));
+  return camera;
+}
+
+Output readOutput(const Node &n) {
+  expectObject(n);
+  checkFields(n, kOutputFields);
+  Output output;
+  if (auto f = member(n, "width")) output.width = readIntegerIn(*f, 1, kMaxImageExtent);
+  if (auto f = member(n, "height")) output.height = readIntegerIn(*f, 1, kMaxImageExtent);
+  if (auto f = member(n, "shading"))
+    output.shading = readEnum(*f, kShadingMethods, "shading method");
+  if (auto f = member(n, "background")) output.background = readColor(*f);
+  return output;
+}
+
+Fields lightFields(LightType type) {
+  switch (type) {
+  case LightType::Ambient:
+    return kAmbientLightFields;
+  case LightType::Directional:
+    return kDirectionalLightFields;
+  case LightType::Point:
+    return kPointLightFields;
+  case LightType::Spot:
+    return kSpotLightFields;
+  }
+  return {};
+}
+
+std::string withArticle(std::string_view noun) {
+  const bool vowel =
+      !noun.empty() && std::string_view("aeiou").find(noun[0]) != std::string_view::npos;
+  return fmt::format("{} {}", vowel ? "an" : "a", noun);
+}
+
+Light readLight(const Node &n) {
+  expectObject(n);
+  const std::optional<Node> typeNode = member(n, "type");
+  if (!typeNode)
+    fail(keyPath(n.path, "type"), "missing; every light needs a type (ambient, directional, point "
+                                  "or spot)");
+  Light light;
+  light.type = readEnum(*typeNode, kLightTypes, "light type");
+  checkFields(n, lightFields(light.type), kSpotLightFields,
+              withArticle(fmt::format("{} light", toString(light.type))));
+
+  if (auto f = member(n, "name")) light.name = readString(*f);
+  if (auto f = member(n, "ambient")) light.ambient = readColor(*f);
+  if (auto f = member(n, "diffuse")) light.diffuse = readColor(*f);
+  if (auto f = member(n, "specular")) light.specular = readColor(*f);
+  if (auto f = member(n, "position")) light.position = readVec3(*f);
+  if (auto f = member(n, "direction")) light.direction = readDirection(*f);
+  if (auto f = member(n, "attenuation")) {
+    const auto a = readArray<3>(*f, "numbers (a, b, c)",
+                                [](const Node &c) { return readFloatAtLeast(c, 0.0); });
+    if (!(double(a[0]) + a[1] + a[2] > 0.0)) fail(f->path, "a + b + c must be > 0");
+    light.attenuation = {a[0], a[1], a[2]};
+  }
+  if (auto f = member(n, "cutoff")) {
+    const double cutoff = readFloatAtLeast(*f, 0.0);
+    if (!(readNumber(*f) <= 180.0))
+      fail(f->path, fmt::format("must be ≤ 180, got {}", readNumber(*f)));
+    light.cutoffDegrees = float(cutoff);
+  }
+  if (auto f = member(n, "exponent")) light.exponent = readFloatAtLeast(*f, 0.0);
+  return light;
+}
+
+std::vector<Light> readLights(const Node &n) {
+  expectArray(n);
+  if (n->size() > gpu::kMaxLights)
+    fail(n.path, fmt::format("{} lights; at most {} are supported (gpu::kMaxLights)", n->size(),
+                             gpu::kMaxLights));
+  std::vector<Light> lights;
+  for (std::size_t i = 0; i < n->size(); ++i) lights.push_back(readLight(element(n, i)));
+  return lights;
+}
+
+Material readMaterialBody(const Node &n, std::string name) {
+  expectObject(n);
+  checkFields(n, kMaterialFields);
+  Material m;
+  m.name = std::move(name);
+  if (auto f = member(n, "ambient")) m.ambient = readColor(*f);
+  if (auto f = member(n, "diffuse")) m.diffuse = readColor(*f);
+  if (auto f = member(n, "specular")) m.specular = readColor(*f);
+  if (auto f = member(n, "shininess")) m.shininess = readFloatAtLeast(*f, 0.0);
+  if (auto f = member(n, "specular_model"))
+    m.specularModel = readEnum(*f, kSpecularModels, "specular model");
+  return m;
+}
+
+// Named materials and where they are in Scene::materials.
+using MaterialIndex = std::map<std::string, std::uint32_t, std::less<>>;
+
+void readMaterials(const Node &n, std::vector<Material> &materials, MaterialIndex &index) {
+  if (!n->is_object())
+    fail(n.path, "must be an object mapping material names to materials, got " + describe(*n));
+  for (auto it = n->begin(); it != n->end(); ++it) {
+    const Node body{&it.value(), keyPath(n.path, it.key())};
+    if (it.key().empty()) fail(body.path, "material names must not be empty");
+    index.emplace(it.key(), std::uint32_t(materials.size()));
+    materials.push_back(readMaterialBody(body, it.key()));
+  }
+}
+
+// Triangles the generator makes (an upper bound where poles or caps make fewer).
+std::uint64_t triangleCount(const MeshDesc &m) {
+  using U = std::uint64_t;
+  switch (m.type) {
+  case MeshType::Sphere:
+    return 2 * U(m.segments) * m.rings;
+  case MeshType::Icosphere:
+    return 20 * (U(1) << (2 * m.subdivisions));
+  case MeshType::Plane:
+    return 2 * U(m.planeSubdivisions.x) * m.planeSubdivisions.y;
+  case MeshType::Cube:
+    return 12;
+  case MeshType::Cylinder:
+    return 4 * U(m.segments);
+  case MeshType::Cone:
+    return 2 * U(m.segments);
+  case MeshType::Torus:
+    return 2 * U(m.segments) * m.rings;
+  }
+  return 0;
+}
+
+Fields meshFields(MeshType type) {
+  switch (type) {
+  case MeshType::Sphere:
+    return kSphereFields;
+  case MeshType::Icosphere:
+    return kIcosphereFields;
+  case MeshType::Plane:
+    return kPlaneFields;
+  case MeshType::Cube:
+    return kCubeFields;
+  case MeshType::Cylinder:
+  case MeshType::Cone:
+    return kCylinderFields;
+  case MeshType::Torus:
+    return kTorusFields;
+  }
+  return {};
+}
+
+MeshDesc readMesh(const Node &n) {
+  expectObject(n);
+  const std::optional<Node> typeNode = member(n, "type");
+  if (!typeNode)
+    fail(keyPath(n.path, "type"), "missing; every mesh needs a type (sphere, icosphere, plane, "
+                                  "cube, cylinder, cone or torus)");
+  MeshDesc mesh;
+  mesh.type = readEnum(*typeNode, kMeshTypes, "mesh type");
+  checkFields(n, meshFields(mesh.type), kMeshFields,
+              withArticle(fmt::format("{} mesh", toString(mesh.type))));
+
+  const std::uint32_t minRings = mesh.type == MeshType::Torus ? 3 : 2;
+  if (auto f = member(n, "radius")) mesh.radius = readPositive(*f);
+  if (auto f = member(n, "tube")) mesh.tube = readPositive(*f);
+  if (auto f = member(n, "height")) mesh.height = readPositive(*f);
+  if (auto f = member(n, "segments")) mesh.segments = readIntegerIn(*f, 3, kMaxTessellation);
+  if (auto f = member(n, "rings")) mesh.rings = readIntegerIn(*f, minRings, kMaxTessellation);
+  if (mesh.type == MeshType::Plane) {
+    if (auto f = member(n, "size")) {
+      const auto s = readArray<2>(*f, "numbers (x, z)", readPositive);
+      mesh.planeSize = {s[0], s[1]};
+    }
+    if (auto f = member(n, "subdivisions")) {
+      const auto s = readArray<2>(*f, "integers (x, z)", [](const Node &c) {
+        return readIntegerIn(c, 1, kMaxTessellation);
+      });
+      mesh.planeSubdivisions = {s[0], s[1]};
+    }
+  } else {
+    if (auto f = member(n, "size")) mesh.size = readPositive(*f);
+    if (auto f = member(n, "subdivisions"))
+      mesh.subdivisions = readIntegerIn(*f, 0, kMaxIcosphereSubdivisions);
+  }
+
+  const std::uint64_t triangles = triangleCount(mesh);
+  if (triangles > kMaxTrianglesPerObject)
+    fail(n.path, fmt::format("would have {} triangles; at most {} per object are supported",
+                             triangles, kMaxTrianglesPerObject));
+  return mesh;
+}
+
+glm::vec3 readScale(const Node &n) {
+  const auto s = readArray<3>(n, "numbers", [](const Node &c) {
+    const double v = readFloatValue(c);
+    if (v == 0.0) fail(c.path, "must be non-zero (a zero scale has no inverse)");
+    if (!(std::fabs(v) >= kMinScaleMagnitude && std::fabs(v) <= kMaxScaleMagnitude))
+      fail(c.path, fmt::format("magnitude must be in [{:g}, {:g}], got {}", kMinScaleMagnitude,
+                               kMaxScaleMagnitude, v));
+    return float(v);
+  });
+  return {s[0], s[1], s[2]};
+}
+
+// Resolves "material": a name, an inline material, or (absent) the material named "default", which
+// is created when the file defines none.
+std::uint32_t readObjectMaterial(const Node &object, std::vector<Material> &materials,
+                                 MaterialIndex &index) {
+  const std::optional<Node> f = member(object, "material");
+  if (!f) {
+    auto [it, added] = index.emplace("default", std::uint32_t(materials.size()));
+    if (added) materials.push_back(Material{.name = "default"});
+    return it->second;
+  }
+  if ((*f)->is_string()) {
+    const std::string name = readString(*f);
+    auto it = index.find(name);
+    if (it == index.end()) {
+      std::vector<std::string_view> names;
+      for (const auto &[n, i] : index) names.push_back(n);
+      fail(f->path, fmt::format("unknown material '{}'{}", name, suggestion(name, names)));
+    }
+    return it->second;
+  }
+  if (!(*f)->is_object())
+    fail(f->path, "must be a material name or a material object, got " + describe(**f));
+  materials.push_back(readMaterialBody(*f, f->path));
+  return std::uint32_t(materials.size() - 1);
+}
+
+Object readObject(const Node &n, std::vector<Material> &materials, MaterialIndex &index) {
+  expectObject(n);
+  checkFields(n, kObjectFields);
+  Object object;
+  if (auto f = member(n, "name")) object.name = readString(*f);
+  const std::optional<Node> mesh = member(n, "mesh");
+  if (!mesh) fail(keyPath(n.path, "mesh"), "missing; every object needs a mesh");
+  object.mesh = readMesh(*mesh);
+  object.material = readObjectMaterial(n, materials, index);
+  if (auto f = member(n, "position")) object.transform.position = readVec3(*f);
+  if (auto f = member(n, "rotation")) object.transform.rotationDegrees = readVec3(*f);
+  if (auto f = member(n, "scale")) object.transform.scale = readScale(*f);
+  if (auto f = member(n, "shading"))
+    object.shading = readEnum(*f, kShadingMethods, "shading method");
+  return object;
+}
+
+Scene readScene(const Json &json) {
+  const Node root{&json, ""};
+  if (!json.is_object()) fail("", "a scene must be a JSON object, got " + describe(json));
+  checkFields(root, kSceneFields);
+  Scene scene;
+  if (auto f = member(root, "comment")) readString(*f);
+  if (auto f = member(root, "camera")) scene.camera = readCamera(*f);
+  if (auto f = member(root, "output")) scene.output = readOutput(*f);
+  if (auto f = member(root, "lights")) scene.lights = readLights(*f);
+  MaterialIndex index;
+  if (auto f = member(root, "materials")) readMaterials(*f, scene.materials, index);
+  if (auto f = member(root, "objects")) {
+    expectArray(*f);
+    for (std::size_t i = 0; i < (*f)->size(); ++i)
+      scene.objects.push_back(readObject(element(*f, i), scene.materials, index));
+  }
+  return scene;
+}
+
+// ---- messages ----------------------------------------------------------------------------------
+
+// Messages are one line whatever the file name, keys or strings contain.
+std::string oneLine(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += fmt::format("\\x{:02x}", u);
+    else
+      out += c;
+  }
+  return out;
+}
+
+Error makeError(const std::filesystem::path &source, std::string_view path,
+                std::string_view problem) {
+  const std::string file = source.string();
+  return Error{oneLine(path.empty() ? fmt::format("{}: {}", file, problem)
+                                    : fmt::format("{}: {}: {}", file, path, problem))};
+}
+
+// nlohmann's messages start with "[json.exception.parse_error.101] ".
+std::string_view withoutExceptionId(std::string_view what) {
+  if (!what.empty() && what[0] == '[') {
+    const std::size_t end = what.find("] ");
+    if (end != std::string_view::npos) what.remove_prefix(end + 2);
+  }
+  return what;
+}
+
+} // namespace
+
+Result<Scene> parseScene(std::string_view text, const std::filesystem::path &source) {
+  ParsePath parsePath;
+  try {
+    const Json json = Json::parse(
+        text.begin(), text.end(),
+        [&](int, Json::parse_event_t event, Json &parsed) {
+          return parsePath.onEvent(event, parsed);
+        },
+        /*allow_exceptions=*/true, /*ignore_comments=*/true);
+    Scene scene = readScene(json);
+    scene.source = source;
+    return scene;
+  } catch (const LoadError &e) {
+    return makeError(source, e.path, e.problem);
+  } catch (const Json::parse_error &e) {
+    return makeError(source, "", withoutExceptionId(e.what()));
+  } catch (const Json::out_of_range &e) {
+    // Number overflow while parsing (1e999): nlohmann gives no position, the parse path does.
+    return makeError(source, parsePath.currentValuePath(),
+                     fmt::format("not a finite number ({})", withoutExceptionId(e.what())));
+  } catch (const std::exception &e) {
+    return makeError(source, "", e.what());
+  }
+}
+
+Result<Scene> loadSceneFile(const std::filesystem::path &path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    return makeError(path, "", "cannot open: is a directory");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return makeError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (file.bad()) return makeError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
+  return parseScene(text.str(), path);
+}
+
+} // namespace sl

@@ -1,0 +1,513 @@
+// The scene loader: values, defaults, and one test per kind of bad input, each checking that the
+// message names the file, the exact field path and the problem (docs/scene-format.md).
+#include "scene/scene_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+namespace sl {
+namespace {
+
+const std::filesystem::path kFile = "scenes/x.json";
+
+Result<Scene> parse(std::string_view text) { return parseScene(text, kFile); }
+
+// `text` must fail with the one-line message "scenes/x.json: PATH: ..." that contains `phrase`.
+// An empty path expects "scenes/x.json: ..." (errors about the file as a whole).
+::testing::AssertionResult failsWith(std::string_view text, std::string_view path,
+                                     std::string_view phrase) {
+  const Result<Scene> r = parse(text);
+  if (r.ok()) return ::testing::AssertionFailure() << "parsed, expected an error at " << path;
+  const std::string &m = r.error().message;
+  const std::string prefix =
+      kFile.string() + ": " + (path.empty() ? std::string() : std::string(path) + ": ");
+  if (m.rfind(prefix, 0) != 0)
+    return ::testing::AssertionFailure()
+           << "message '" << m << "' does not start with '" << prefix << "'";
+  if (m.find(phrase, prefix.size()) == std::string::npos)
+    return ::testing::AssertionFailure() << "message '" << m << "' lacks '" << phrase << "'";
+  if (m.find('\n') != std::string::npos)
+    return ::testing::AssertionFailure() << "message has several lines: " << m;
+  return ::testing::AssertionSuccess() << m;
+}
+
+std::string withLight(std::string_view light) {
+  return "{\"lights\": [" + std::string(light) + "]}";
+}
+std::string withObject(std::string_view object) {
+  return "{\"objects\": [" + std::string(object) + "]}";
+}
+std::string withMesh(std::string_view mesh) {
+  return withObject("{\"mesh\": " + std::string(mesh) + "}");
+}
+std::string withCamera(std::string_view camera) {
+  return "{\"camera\": " + std::string(camera) + "}";
+}
+std::string withOutput(std::string_view output) {
+  return "{\"output\": " + std::string(output) + "}";
+}
+
+void expectVec3(glm::vec3 actual, glm::vec3 expected) {
+  EXPECT_FLOAT_EQ(actual.x, expected.x);
+  EXPECT_FLOAT_EQ(actual.y, expected.y);
+  EXPECT_FLOAT_EQ(actual.z, expected.z);
+}
+
+constexpr std::string_view kFullExample = R"({
+  "camera":  { "position": [0,1,4], "target": [0,0,0], "up": [0,1,0], "fov_y": 45, "near": 0.1, "far": 100 },
+  "output":  { "width": 800, "height": 600, "shading": "phong", "background": [0,0,0] },
+  "lights": [
+    { "type": "ambient", "ambient": [0.1,0.1,0.1] },
+    { "type": "directional", "direction": [-1,-1,-1], "diffuse": [1,1,1], "specular": [1,1,1] },
+    { "type": "point", "position": [2,2,2], "attenuation": [1,0.1,0.01], "diffuse": [1,1,1], "specular": [1,1,1] },
+    { "type": "spot", "position": [0,3,0], "direction": [0,-1,0], "cutoff": 25, "exponent": 0,
+      "attenuation": [1,0,0], "diffuse": [1,1,1], "specular": [1,1,1] }
+  ],
+  "materials": { "red_plastic": { "ambient": [0.1,0,0], "diffuse": [0.8,0.1,0.1], "specular": [0.5,0.5,0.5], "shininess": 8 } },
+  "objects": [
+    { "mesh": { "type": "sphere", "radius": 1, "segments": 64, "rings": 32 }, "material": "red_plastic",
+      "position": [0,0,0], "rotation": [0,0,0], "scale": [1,1,1], "shading": "gouraud" }
+  ]
+})";
+
+TEST(SceneLoader, FullExample) {
+  Result<Scene> r = parse(kFullExample);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const Scene &s = *r;
+  EXPECT_EQ(s.source, kFile);
+  expectVec3(s.camera.position, {0, 1, 4});
+  expectVec3(s.camera.up, {0, 1, 0});
+  EXPECT_FLOAT_EQ(s.camera.fovYDegrees, 45.0f);
+  EXPECT_FLOAT_EQ(s.camera.nearPlane, 0.1f);
+  EXPECT_FLOAT_EQ(s.camera.farPlane, 100.0f);
+  EXPECT_EQ(s.output.width, 800u);
+  EXPECT_EQ(s.output.height, 600u);
+  EXPECT_EQ(s.output.shading, ShadingMethod::Phong);
+
+  ASSERT_EQ(s.lights.size(), 4u);
+  EXPECT_EQ(s.lights[0].type, LightType::Ambient);
+  expectVec3(s.lights[0].ambient, glm::vec3(0.1f));
+  EXPECT_EQ(s.lights[1].type, LightType::Directional);
+  expectVec3(s.lights[1].direction, glm::vec3(-1.0f / std::sqrt(3.0f)));
+  expectVec3(s.lights[1].specular, glm::vec3(1.0f));
+  EXPECT_EQ(s.lights[2].type, LightType::Point);
+  expectVec3(s.lights[2].position, {2, 2, 2});
+  expectVec3(s.lights[2].attenuation, {1, 0.1f, 0.01f});
+  EXPECT_EQ(s.lights[3].type, LightType::Spot);
+  EXPECT_FLOAT_EQ(s.lights[3].cutoffDegrees, 25.0f);
+  EXPECT_FLOAT_EQ(s.lights[3].exponent, 0.0f);
+  expectVec3(s.lights[3].direction, {0, -1, 0});
+
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].name, "red_plastic");
+  expectVec3(s.materials[0].diffuse, {0.8f, 0.1f, 0.1f});
+  expectVec3(s.materials[0].specular, glm::vec3(0.5f));
+  EXPECT_FLOAT_EQ(s.materials[0].shininess, 8.0f);
+  EXPECT_EQ(s.materials[0].specularModel, SpecularModel::Phong);
+
+  ASSERT_EQ(s.objects.size(), 1u);
+  const Object &o = s.objects[0];
+  EXPECT_EQ(o.mesh.type, MeshType::Sphere);
+  EXPECT_EQ(o.mesh.segments, 64u);
+  EXPECT_EQ(o.mesh.rings, 32u);
+  EXPECT_EQ(o.material, 0u);
+  EXPECT_EQ(o.shading, ShadingMethod::Gouraud);
+  EXPECT_EQ(effectiveShading(s, o, std::nullopt), ShadingMethod::Gouraud);
+  EXPECT_EQ(effectiveShading(s, o, ShadingMethod::Flat), ShadingMethod::Flat);
+}
+
+TEST(SceneLoader, EmptySceneHasDefaults) {
+  Result<Scene> r = parse("{}");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const Scene defaults;
+  expectVec3(r->camera.position, defaults.camera.position);
+  EXPECT_EQ(r->output.width, defaults.output.width);
+  EXPECT_EQ(r->output.shading, ShadingMethod::Phong);
+  EXPECT_TRUE(r->lights.empty());
+  EXPECT_TRUE(r->materials.empty()); // "default" is added only when an object needs it
+  EXPECT_TRUE(r->objects.empty());
+}
+
+TEST(SceneLoader, OmittedFieldsTakeDefaults) {
+  Result<Scene> r = parse(R"({
+    "lights": [{"type": "spot"}, {"type": "point"}],
+    "objects": [{"mesh": {"type": "sphere"}}, {"mesh": {"type": "plane"}},
+                {"mesh": {"type": "torus"}}]
+  })");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const Light spot = r->lights[0], defaultLight;
+  expectVec3(spot.direction, {0, -1, 0});
+  expectVec3(spot.attenuation, {1, 0, 0});
+  expectVec3(spot.diffuse, glm::vec3(0.0f));
+  EXPECT_FLOAT_EQ(spot.cutoffDegrees, 45.0f);
+  EXPECT_FLOAT_EQ(spot.exponent, 0.0f);
+  expectVec3(r->lights[1].position, glm::vec3(0.0f));
+
+  // One "default" material, shared by every object without a material.
+  ASSERT_EQ(r->materials.size(), 1u);
+  const Material &m = r->materials[0];
+  EXPECT_EQ(m.name, "default");
+  expectVec3(m.ambient, glm::vec3(0.1f));
+  expectVec3(m.diffuse, glm::vec3(0.8f));
+  expectVec3(m.specular, glm::vec3(0.0f));
+  EXPECT_FLOAT_EQ(m.shininess, 32.0f);
+  for (const Object &o : r->objects) EXPECT_EQ(o.material, 0u);
+
+  const MeshDesc defaults;
+  EXPECT_EQ(r->objects[0].mesh.segments, defaults.segments);
+  EXPECT_EQ(r->objects[0].mesh.rings, defaults.rings);
+  EXPECT_FLOAT_EQ(r->objects[1].mesh.planeSize.x, 2.0f);
+  EXPECT_EQ(r->objects[1].mesh.planeSubdivisions, glm::uvec2(1u));
+  EXPECT_FLOAT_EQ(r->objects[2].mesh.tube, 0.25f);
+  expectVec3(r->objects[0].transform.scale, glm::vec3(1.0f));
+  EXPECT_FALSE(r->objects[0].shading.has_value());
+}
+
+TEST(SceneLoader, FileMayDefineTheDefaultMaterial) {
+  Result<Scene> r = parse(R"({"materials": {"default": {"diffuse": [0, 1, 0]}},
+                              "objects": [{"mesh": {"type": "cube"}}]})");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->materials.size(), 1u);
+  expectVec3(r->materials[r->objects[0].material].diffuse, {0, 1, 0});
+}
+
+TEST(SceneLoader, CommentsAreAllowed) {
+  Result<Scene> r = parse(R"(// a line comment
+    /* a block
+       comment */
+    { "output": { "width": 64 /* inline */, "height": 32 }, // trailing
+      "comment": "a description kept in the data" })");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->output.width, 64u);
+  EXPECT_EQ(r->output.height, 32u);
+  // A UTF-8 byte-order mark, as some editors write, is skipped.
+  r = parse("\xef\xbb\xbf{\"output\": {\"width\": 3}}");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->output.width, 3u);
+}
+
+TEST(SceneLoader, DirectionIsNormalised) {
+  Result<Scene> r = parse(withLight(R"({"type": "directional", "direction": [0, -3, 4]})"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expectVec3(r->lights[0].direction, {0, -0.6f, 0.8f});
+  r = parse(withLight(R"({"type": "spot", "direction": [0, 0, 1e-30]})"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expectVec3(r->lights[0].direction, {0, 0, 1});
+}
+
+TEST(SceneLoader, InlineAndNamedMaterials) {
+  Result<Scene> r = parse(R"({
+    "materials": {"gold": {"diffuse": [1, 0.8, 0.2], "specular_model": "blinn"}},
+    "objects": [
+      {"mesh": {"type": "cube"}, "material": {"diffuse": [0, 0, 1], "shininess": 0}},
+      {"mesh": {"type": "cube"}, "material": "gold"}
+    ]})");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->materials.size(), 2u);
+  const Material &inlined = r->materials[r->objects[0].material];
+  EXPECT_EQ(inlined.name, "objects[0].material");
+  expectVec3(inlined.diffuse, {0, 0, 1});
+  expectVec3(inlined.ambient, glm::vec3(0.1f));
+  EXPECT_FLOAT_EQ(inlined.shininess, 0.0f);
+  const Material &gold = r->materials[r->objects[1].material];
+  EXPECT_EQ(gold.name, "gold");
+  EXPECT_EQ(gold.specularModel, SpecularModel::Blinn);
+}
+
+TEST(SceneLoader, IntegralFloatsAreIntegers) {
+  Result<Scene> r = parse(withOutput(R"({"width": 640.0})"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->output.width, 640u);
+  EXPECT_TRUE(failsWith(withOutput(R"({"width": 640.5})"), "output.width", "must be an integer"));
+}
+
+TEST(SceneLoader, MirroredScaleIsAllowed) {
+  Result<Scene> r = parse(withObject(R"({"mesh": {"type": "cube"}, "scale": [-1, 1, 1]})"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  expectVec3(r->objects[0].transform.scale, {-1, 1, 1});
+}
+
+TEST(SceneLoader, SpotCutoffRange) {
+  for (const char *cutoff : {"0", "90", "180"}) {
+    Result<Scene> r =
+        parse(withLight(std::string(R"({"type": "spot", "cutoff": )") + cutoff + "}"));
+    EXPECT_TRUE(r.ok()) << r.error().message;
+  }
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "spot", "cutoff": 181})"), "lights[0].cutoff",
+                        "must be ≤ 180, got 181"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "spot", "cutoff": -1})"), "lights[0].cutoff",
+                        "must be ≥ 0, got -1"));
+}
+
+TEST(SceneLoader, DataScenesLoad) {
+  const std::filesystem::path dir = std::filesystem::path(SHADELAB_SOURCE_DIR) / "data/scenes";
+  Result<Scene> def = loadSceneFile(dir / "default.json");
+  ASSERT_TRUE(def.ok()) << def.error().message;
+  EXPECT_EQ(def->source, dir / "default.json");
+  std::vector<ShadingMethod> sphereShading;
+  for (const Object &o : def->objects)
+    if (o.mesh.type == MeshType::Sphere) sphereShading.push_back(effectiveShading(*def, o, {}));
+  EXPECT_EQ(sphereShading, (std::vector<ShadingMethod>{ShadingMethod::Flat, ShadingMethod::Gouraud,
+                                                       ShadingMethod::Phong}));
+  EXPECT_EQ(def->lights.size(), 4u);
+
+  // The lecture's worked example: C_d = kd·Id·(l·n) with l = −direction and n = +y.
+  Result<Scene> lecture = loadSceneFile(dir / "lecture_example.json");
+  ASSERT_TRUE(lecture.ok()) << lecture.error().message;
+  ASSERT_EQ(lecture->lights.size(), 1u);
+  ASSERT_EQ(lecture->objects.size(), 1u);
+  const Light &light = lecture->lights[0];
+  const Material &m = lecture->materials[lecture->objects[0].material];
+  EXPECT_EQ(lecture->objects[0].mesh.type, MeshType::Plane);
+  const glm::vec3 cd = m.diffuse * light.diffuse * glm::dot(-light.direction, glm::vec3(0, 1, 0));
+  EXPECT_NEAR(cd.r, 0.3535f, 1e-4f);
+  EXPECT_NEAR(cd.g, 0.2121f, 1e-4f);
+  EXPECT_NEAR(cd.b, 0.0f, 1e-6f);
+  expectVec3(m.ambient, glm::vec3(0.0f));
+  expectVec3(m.specular, glm::vec3(0.0f));
+}
+
+// ---- file and syntax errors
+// ----------------------------------------------------------------------
+
+TEST(SceneLoaderErrors, MissingFile) {
+  Result<Scene> r = loadSceneFile("no/such/scene.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message, "no/such/scene.json: cannot open: No such file or directory");
+  r = loadSceneFile(SHADELAB_SOURCE_DIR);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find(": cannot open: is a directory"), std::string::npos);
+}
+
+TEST(SceneLoaderErrors, SyntaxErrorGivesLineAndColumn) {
+  EXPECT_TRUE(
+      failsWith("{\n  \"output\": {\"width\": 8,}\n}", "", "parse error at line 2, column"));
+  EXPECT_TRUE(failsWith("", "", "unexpected end of input"));
+  EXPECT_TRUE(failsWith("{\"objects\": [] /* unterminated", "", "parse error"));
+  // JSON has no NaN literal.
+  EXPECT_TRUE(failsWith(withCamera(R"({"fov_y": NaN})"), "", "parse error at line 1"));
+}
+
+TEST(SceneLoaderErrors, NumberOverflowNamesTheField) {
+  // nlohmann rejects 1e999 while parsing (it would be Inf); the parse path names the field.
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "attenuation": [1, 1e999, 0]})"),
+                        "lights[0].attenuation[1]", "not a finite number"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"fov_y": -1e999})"), "camera.fov_y", "not a finite number"));
+  // Finite in JSON's double but not in the float the scene stores.
+  EXPECT_TRUE(failsWith(withCamera(R"({"position": [0, 1e39, 0]})"), "camera.position[1]",
+                        "out of range of a 32-bit float"));
+}
+
+TEST(SceneLoaderErrors, DuplicateField) {
+  EXPECT_TRUE(failsWith(R"({"objects": [{"mesh": {"type": "cube"}},
+                                        {"mesh": {"type": "cube", "size": 1, "size": 2}}]})",
+                        "objects[1].mesh.size", "duplicate field"));
+}
+
+TEST(SceneLoaderErrors, TopLevel) {
+  EXPECT_TRUE(failsWith("[]", "", "a scene must be a JSON object"));
+  EXPECT_TRUE(failsWith(R"({"camra": {}})", "camra", "unknown field; did you mean 'camera'?"));
+  EXPECT_TRUE(failsWith(R"({"comment": 3})", "comment", "must be a string"));
+  EXPECT_TRUE(failsWith(R"({"lights": {}})", "lights", "must be an array, got an object"));
+  EXPECT_TRUE(failsWith(R"({"materials": []})", "materials", "must be an object mapping"));
+}
+
+// ---- lights ----------------------------------------------------------------------------------
+
+TEST(SceneLoaderErrors, LightValues) {
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "attenuation": [1, -0.1, 0]})"),
+                        "lights[0].attenuation[1]", "must be ≥ 0, got -0.1"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "spot", "attenuation": [0, 0, 0]})"),
+                        "lights[0].attenuation", "a + b + c must be > 0"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "attenuation": [1, 0]})"),
+                        "lights[0].attenuation", "must be an array of 3 numbers"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "directional", "direction": [0, 0, 0]})"),
+                        "lights[0].direction", "must not be zero-length"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "spot", "direction": 1})"), "lights[0].direction",
+                        "must be an array of 3 numbers, got 1"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "diffuse": [1, "1", 1]})"),
+                        "lights[0].diffuse[1]", "must be a number, got the string \"1\""));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "specular": [1, -1, 1]})"),
+                        "lights[0].specular[1]", "must be ≥ 0"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "spot", "exponent": -2})"), "lights[0].exponent",
+                        "must be ≥ 0, got -2"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "name": 7})"), "lights[0].name",
+                        "must be a string"));
+}
+
+TEST(SceneLoaderErrors, LightType) {
+  EXPECT_TRUE(failsWith(withLight(R"({"diffuse": [1, 1, 1]})"), "lights[0].type", "missing"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "sun"})"), "lights[0].type",
+                        "unknown light type 'sun'; expected ambient, directional, point or spot"));
+}
+
+TEST(SceneLoaderErrors, FieldsThatDoNotApplyToTheLightType) {
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "directional", "position": [0, 1, 0]})"),
+                        "lights[0].position", "does not apply to a directional light"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point", "cutoff": 30})"), "lights[0].cutoff",
+                        "does not apply to a point light"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "ambient", "diffuse": [1, 1, 1]})"),
+                        "lights[0].diffuse", "does not apply to an ambient light"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "directional", "attenuation": [1, 0, 0]})"),
+                        "lights[0].attenuation", "does not apply to a directional light"));
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "ambient", "attenuation": [1, 0, 0]})"),
+                        "lights[0].attenuation", "does not apply to an ambient light"));
+}
+
+TEST(SceneLoaderErrors, UnknownFieldSuggestsTheSpelling) {
+  EXPECT_TRUE(failsWith(withLight(R"({"type": "point"}, {"type": "point", "difuse": [1, 1, 1]})"),
+                        "lights[1].difuse", "unknown field; did you mean 'diffuse'?"));
+  EXPECT_TRUE(failsWith(R"({"materials": {"m": {"difuse": [1, 1, 1]}}})", "materials.m.difuse",
+                        "unknown field; did you mean 'diffuse'?"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "colour": [1, 0, 0]})"),
+                        "objects[0].colour", "unknown field; expected one of: name, mesh"));
+}
+
+TEST(SceneLoaderErrors, TooManyLights) {
+  std::string lights;
+  for (unsigned i = 0; i < gpu::kMaxLights; ++i)
+    lights += std::string(i ? ", " : "") + R"({"type": "ambient"})";
+  Result<Scene> r = parse(withLight(lights));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->lights.size(), gpu::kMaxLights);
+  EXPECT_TRUE(failsWith(withLight(lights + R"(, {"type": "ambient"})"), "lights",
+                        "129 lights; at most 128"));
+}
+
+// ---- materials and objects -------------------------------------------------------------------
+
+TEST(SceneLoaderErrors, MaterialValues) {
+  EXPECT_TRUE(failsWith(R"({"materials": {"m": {"shininess": -1}}})", "materials.m.shininess",
+                        "must be ≥ 0, got -1"));
+  EXPECT_TRUE(failsWith(R"({"materials": {"m": {"shininess": "high"}}})", "materials.m.shininess",
+                        "must be a number, got the string \"high\""));
+  EXPECT_TRUE(failsWith(R"({"materials": {"m": {"specular_model": "cook"}}})",
+                        "materials.m.specular_model", "unknown specular model 'cook'"));
+  EXPECT_TRUE(failsWith(R"({"materials": {"my mat": {"ambient": [0, 0, -1]}}})",
+                        R"(materials["my mat"].ambient[2])", "must be ≥ 0"));
+  EXPECT_TRUE(failsWith(R"({"materials": {"": {}}})", R"(materials[""])", "must not be empty"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "material": {"shininess": -3}})"),
+                        "objects[0].material.shininess", "must be ≥ 0, got -3"));
+}
+
+TEST(SceneLoaderErrors, UnknownMaterial) {
+  EXPECT_TRUE(failsWith(R"({"materials": {"golden": {}}, "objects": [{"mesh": {"type": "cube"}},
+                           {"mesh": {"type": "cube"}, "material": "gold"}]})",
+                        "objects[1].material", "unknown material 'gold'; did you mean 'golden'?"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "material": 3})"),
+                        "objects[0].material", "must be a material name or a material object"));
+}
+
+TEST(SceneLoaderErrors, MeshValues) {
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "sphere", "segments": 2})"),
+                        "objects[0].mesh.segments", "must be ≥ 3, got 2"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "cylinder", "segments": 0})"),
+                        "objects[0].mesh.segments", "must be ≥ 3, got 0"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "sphere", "segments": 5000})"),
+                        "objects[0].mesh.segments", "must be ≤ 4096, got 5000"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "sphere", "segments": 3.5})"),
+                        "objects[0].mesh.segments", "must be an integer, got 3.5"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "sphere", "rings": 1})"), "objects[0].mesh.rings",
+                        "must be ≥ 2, got 1"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "torus", "rings": 2})"), "objects[0].mesh.rings",
+                        "must be ≥ 3, got 2"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "icosphere", "subdivisions": 9})"),
+                        "objects[0].mesh.subdivisions", "must be ≤ 8, got 9"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "plane", "subdivisions": [4, 0]})"),
+                        "objects[0].mesh.subdivisions[1]", "must be ≥ 1, got 0"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "plane", "size": 3})"), "objects[0].mesh.size",
+                        "must be an array of 2 numbers (x, z), got 3"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "cube", "size": 0})"), "objects[0].mesh.size",
+                        "must be > 0, got 0"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "torus", "tube": -0.1})"), "objects[0].mesh.tube",
+                        "must be > 0, got -0.1"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "sphere", "segments": 4096, "rings": 4096})"),
+                        "objects[0].mesh", "would have 33554432 triangles; at most 16777216"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "plane", "subdivisions": [4096, 4096]})"),
+                        "objects[0].mesh", "triangles; at most"));
+}
+
+TEST(SceneLoaderErrors, MeshTypeAndFields) {
+  EXPECT_TRUE(failsWith(withObject(R"({"name": "ball"})"), "objects[0].mesh", "missing"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"radius": 1})"), "objects[0].mesh.type", "missing"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "teapot"})"), "objects[0].mesh.type",
+                        "unknown mesh type 'teapot'"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "cube", "radius": 1})"), "objects[0].mesh.radius",
+                        "does not apply to a cube mesh"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "icosphere", "segments": 8})"),
+                        "objects[0].mesh.segments", "does not apply to an icosphere mesh"));
+  EXPECT_TRUE(failsWith(withMesh(R"({"type": "sphere", "radious": 1})"), "objects[0].mesh.radious",
+                        "unknown field; did you mean 'radius'?"));
+}
+
+TEST(SceneLoaderErrors, ObjectValues) {
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "scale": [1, 0, 1]})"),
+                        "objects[0].scale[1]", "must be non-zero"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "scale": [1, 1, 1e-9]})"),
+                        "objects[0].scale[2]", "magnitude must be in [1e-06, 1e+06], got 1e-09"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "scale": 2})"), "objects[0].scale",
+                        "must be an array of 3 numbers, got 2"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "position": [0, 0]})"),
+                        "objects[0].position", "got an array of 2 elements"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "rotation": [0, true, 0]})"),
+                        "objects[0].rotation[1]", "must be a number, got true"));
+  EXPECT_TRUE(failsWith(withObject(R"({"mesh": {"type": "cube"}, "shading": "smooth"})"),
+                        "objects[0].shading",
+                        "unknown shading method 'smooth'; expected flat, gouraud or phong"));
+  EXPECT_TRUE(failsWith(R"({"objects": [{"mesh": {"type": "cube"}}, 5]})", "objects[1]",
+                        "must be an object, got 5"));
+}
+
+// ---- camera and output -----------------------------------------------------------------------
+
+TEST(SceneLoaderErrors, Camera) {
+  EXPECT_TRUE(failsWith(withCamera(R"({"near": 0})"), "camera.near", "must be > 0, got 0"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"near": -1})"), "camera.near", "must be > 0, got -1"));
+  EXPECT_TRUE(
+      failsWith(withCamera(R"({"near": 1, "far": 1})"), "camera.far", "must be > near (1), got 1"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"near": 2, "far": 1})"), "camera.far", "must be > near"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"position": [1, 2, 3], "target": [1, 2, 3]})"),
+                        "camera.target", "must differ from camera.position"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"position": [0, 5, 0], "target": [0, 0, 0]})"), "camera.up",
+                        "must not be parallel to the view direction"));
+  EXPECT_TRUE(
+      failsWith(withCamera(R"({"up": [0, 0, 0]})"), "camera.up", "must not be zero-length"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"fov_y": 0})"), "camera.fov_y", "must be > 0, got 0"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"fov_y": 180})"), "camera.fov_y", "must be < 180, got 180"));
+  EXPECT_TRUE(failsWith(withCamera(R"({"fov_y": "45"})"), "camera.fov_y",
+                        "must be a number, got the string \"45\""));
+  EXPECT_TRUE(failsWith(withCamera(R"({"position": [0, 1, 4], "lookat": [0, 0, 0]})"),
+                        "camera.lookat", "unknown field"));
+}
+
+TEST(SceneLoaderErrors, Output) {
+  EXPECT_TRUE(failsWith(withOutput(R"({"width": 0})"), "output.width", "must be ≥ 1, got 0"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"height": 100000})"), "output.height",
+                        "must be ≤ 16384, got 100000"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"width": -5})"), "output.width", "must be ≥ 1, got -5"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"width": 99999999999999999999})"), "output.width",
+                        "must be ≤ 16384, got 1e+20"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"width": 18446744073709551615})"), "output.width",
+                        "must be ≤ 16384, got 18446744073709551615"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"width": "800"})"), "output.width",
+                        "must be an integer, got the string \"800\""));
+  EXPECT_TRUE(failsWith(withOutput(R"({"background": [0, 0, -0.5]})"), "output.background[2]",
+                        "must be ≥ 0"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"shading": "Phong"})"), "output.shading",
+                        "unknown shading method 'Phong'"));
+}
+
+TEST(SceneLoaderErrors, MessagesStayOnOneLine) {
+  // A key with a newline in it is escaped in the path.
+  EXPECT_TRUE(failsWith("{\"camera\": {\"fo\\nv\": 1}}", "camera[\"fo\\nv\"]", "unknown field"));
+}
+
+TEST(ShadingMethod, ParsesItsOwnNames) {
+  for (ShadingMethod m : kAllShadingMethods) EXPECT_EQ(parseShadingMethod(toString(m)), m);
+  EXPECT_FALSE(parseShadingMethod("smooth").has_value());
+}
+
+} // namespace
+} // namespace sl

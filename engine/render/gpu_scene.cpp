@@ -14,7 +14,7 @@ namespace {
 VkDeviceSize atLeast16(std::size_t bytes) { return std::max<VkDeviceSize>(bytes, 16); }
 } // namespace
 
-GpuScene uploadScene(const Renderer &r, const Scene &scene) {
+GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Mesh> *meshes) {
   const GpuContext &c = *r.context;
   GpuScene s;
   std::vector<Vertex> vertices;
@@ -23,7 +23,7 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene) {
   std::vector<gpu::GpuObject> objects;
   for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
     const Object &obj = scene.objects[i];
-    const Mesh mesh = buildMesh(obj.mesh);
+    const Mesh mesh = meshes ? meshes->at(i) : buildMesh(obj.mesh);
     const std::vector<gpu::GpuFace> meshFaces = computeFaces(mesh);
     const glm::mat4 model = modelMatrix(obj.transform);
     gpu::GpuObject g{};

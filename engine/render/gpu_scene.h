@@ -9,6 +9,7 @@
 
 #include "gpu/buffer.h"
 #include "render/renderer.h"
+#include "scene/mesh.h"
 #include "scene/scene.h"
 
 namespace sl {
@@ -38,7 +39,9 @@ struct GpuScene {
   std::uint64_t triangleCount = 0;
 };
 
-GpuScene uploadScene(const Renderer &r, const Scene &scene);
+// Builds every object's mesh from its MeshDesc, or takes meshes[i] for objects[i] when given
+// (meshes from files, or test meshes).
+GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Mesh> *meshes = nullptr);
 void destroyGpuScene(const Renderer &r, GpuScene &s);
 
 // Camera and lights for the next frame (aspect = width / height of the target).

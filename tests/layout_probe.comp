@@ -1,0 +1,15 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Declares every shared block so that tests/test_layout.cpp can compare glslang's reflection of
+// their layouts with the C++ structs of engine/shading/shared_types.h.
+#include "shadelab/frame.glsl"
+
+layout(local_size_x = 1) in;
+layout(set = 0, binding = kBindingFaces, std430) readonly buffer FaceBlock { GpuFace faces[]; };
+
+layout(set = 0, binding = kBindingFaceColors, std430) buffer Out { vec4 result[]; };
+
+// Each block is used, so glslang reflects it (with --reflect-all-block-variables, every member).
+void main() {
+  result[0] = frame.eye + vec4(objects[0].offsets) + faces[0].center + vec4(push.object) + push.material.diffuse;
+}

@@ -1,0 +1,146 @@
+// The shadelab executable end to end: exit status, one-line errors naming the file and field, no
+// output file on failure, and the files it writes. Every run has SHADELAB_VALIDATION=1, and a
+// validation message makes shadelab exit non-zero.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "image/image_io.h"
+
+namespace sl {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output; // stdout and stderr together
+};
+
+CliRun shadelab(const std::string &args) {
+  const std::string cmd = "SHADELAB_VALIDATION=1 " SHADELAB_EXE " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
+  CliRun r{-1, ""};
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get())) r.output.append(buf.data(), n);
+  const int raw = pclose(pipe.release());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / ("cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  std::string scene(const std::string &name) const { return std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/" + name; }
+  std::size_t filesIn(const fs::path &d) const {
+    std::size_t n = 0;
+    for ([[maybe_unused]] auto &e : fs::directory_iterator(d)) ++n;
+    return n;
+  }
+  fs::path dir;
+};
+
+int lineCount(const std::string &s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST_F(Cli, RendersExrWithTheLinearValuesAndPngBeside) {
+  const fs::path exr = dir / "lecture.exr", png = dir / "lecture.png";
+  CliRun r = shadelab("render " + scene("lecture_example.json") + " -o " + exr.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  Result<ImageF> img = readImage(exr);
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  const glm::vec4 centre = img->at(img->width / 2, img->height / 2);
+  EXPECT_NEAR(centre.r, 0.3535f, 1e-4f);
+  EXPECT_NEAR(centre.g, 0.2121f, 1e-4f);
+  EXPECT_EQ(centre.a, 1.0f);
+  r = shadelab("render " + scene("default.json") + " --shading flat --size 64x48 -o " + png.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  Result<ImageF> p = readImage(png);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_EQ(p->width, 64u);
+  EXPECT_EQ(p->height, 48u);
+  EXPECT_EQ(filesIn(dir), 2u) << "temporary files were left behind";
+}
+
+TEST_F(Cli, FramesPrintsTimestampStatistics) {
+  CliRun r = shadelab("render " + scene("default.json") + " --size 96x64 --frames 3 -o " + (dir / "f.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("gpu median"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("first frame"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, MissingSceneFailsWithOneLineNamingIt) {
+  const fs::path out = dir / "x.png";
+  CliRun r = shadelab("render " + (dir / "nope.json").string() + " -o " + out.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("nope.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, InvalidSceneNamesTheFieldAndWritesNothing) {
+  const fs::path bad = dir / "bad.json", out = dir / "bad.png";
+  std::ofstream(bad) << R"({ "lights": [ { "type": "point", "attenuation": [0, 0, 0] } ], "objects": [] })";
+  CliRun r = shadelab("render " + bad.string() + " -o " + out.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lights[0].attenuation"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, UnwritableOrUnknownOutputFailsCleanly) {
+  CliRun r = shadelab("render " + scene("default.json") + " -o " + (dir / "no_such_folder" / "x.png").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+  r = shadelab("render " + scene("default.json") + " -o " + (dir / "x.notaformat").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("unknown image format"), std::string::npos) << r.output;
+  EXPECT_EQ(filesIn(dir), 0u);
+}
+
+TEST_F(Cli, BadOptionsAreOneLineErrors) {
+  for (const std::string args : {"render " + scene("default.json") + " -o x.png --size 0x10",
+                                 "render " + scene("default.json") + " -o x.png --shading toon",
+                                 "render " + scene("default.json") + " -o x.png --device 99", std::string("frobnicate")}) {
+    CliRun r = shadelab(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(lineCount(r.output), 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
+  }
+}
+
+TEST_F(Cli, HelpDescribesEveryRenderOption) {
+  CliRun r = shadelab("render --help");
+  ASSERT_EQ(r.status, 0);
+  for (const char *opt : {"--output", "--shading", "--size", "--device", "--linear", "--frames", "--validation"})
+    EXPECT_NE(r.output.find(opt), std::string::npos) << opt;
+  r = shadelab("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("render"), std::string::npos);
+  EXPECT_NE(r.output.find("info"), std::string::npos);
+}
+
+TEST_F(Cli, InfoListsTheChosenDevice) {
+  CliRun r = shadelab("info");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("chosen:"), std::string::npos);
+  EXPECT_NE(r.output.find("max image size"), std::string::npos);
+}
+
+} // namespace
+} // namespace sl

@@ -1,0 +1,363 @@
+// GPU renders of the three pipelines on the default device (lavapipe in CI), validation layer on,
+// compared with the CPU reference (engine/reference/raster_reference.h), which runs the same
+// lighting header at the same places. Tolerances are stated per test; a failing comparison
+// writes gpu/reference/diff EXR images to the test output folder.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gpu_fixture.h"
+#include "scene/primitives.h"
+#include "scene/scene_loader.h"
+#include "scene/transform.h"
+
+namespace sl::test {
+namespace {
+
+// GPU and CPU run the same float formulas; differences come from FMA contraction, pow/inversesqrt
+// approximations (Vulkan allows ~3 ulp and 2^-21 relative) and barycentric rounding.
+constexpr float kTolerance = 2e-3f;
+
+Scene baseScene(std::uint32_t size = 128) {
+  Scene s;
+  s.output.width = size;
+  s.output.height = size;
+  s.output.background = {0.02f, 0.03f, 0.04f};
+  s.camera.position = {0.0f, 1.2f, 3.5f};
+  s.camera.target = {0.0f, 0.0f, 0.0f};
+  Material m;
+  m.ambient = {0.1f, 0.05f, 0.05f};
+  m.diffuse = {0.7f, 0.4f, 0.3f};
+  m.specular = {0.5f, 0.5f, 0.5f};
+  m.shininess = 24.0f;
+  s.materials.push_back(m);
+  return s;
+}
+
+Object sphereObject(std::uint32_t segments = 24, std::uint32_t rings = 12) {
+  Object o;
+  o.mesh.type = MeshType::Sphere;
+  o.mesh.segments = segments;
+  o.mesh.rings = rings;
+  return o;
+}
+
+Object planeObject() {
+  Object o;
+  o.mesh.type = MeshType::Plane;
+  o.mesh.planeSize = {3.0f, 3.0f};
+  o.mesh.planeSubdivisions = {6, 6};
+  o.transform.position = {0.0f, -0.6f, 0.0f};
+  return o;
+}
+
+Light ambientLight() {
+  Light l;
+  l.type = LightType::Ambient;
+  l.ambient = glm::vec3(0.2f);
+  return l;
+}
+
+Light light(const std::string &type) {
+  Light l;
+  l.diffuse = {0.9f, 0.8f, 0.7f};
+  l.specular = glm::vec3(0.8f);
+  l.ambient = glm::vec3(0.05f);
+  if (type == "point") {
+    l.type = LightType::Point;
+    l.position = {1.5f, 2.0f, 2.0f};
+    l.attenuation = {1.0f, 0.1f, 0.05f};
+  } else if (type == "directional") {
+    l.type = LightType::Directional;
+    l.direction = glm::normalize(glm::vec3(-1.0f, -1.5f, -1.0f));
+  } else {
+    l.type = LightType::Spot;
+    l.position = {0.5f, 3.0f, 1.0f};
+    l.direction = glm::normalize(glm::vec3(-0.2f, -1.0f, -0.3f));
+    l.cutoffDegrees = 25.0f;
+    l.exponent = 2.0f;
+    l.attenuation = {1.0f, 0.05f, 0.0f};
+  }
+  return l;
+}
+
+void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float tolerance, double maxDiffFraction = 0.002) {
+  const Comparison c = compareImages(gpu, ref, tolerance);
+  const std::size_t covered = std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
+  const bool ok = c.compared > covered / 2 && c.aboveTolerance <= std::size_t(maxDiffFraction * c.compared) &&
+                  c.coverageDiff <= std::max<std::size_t>(8, covered / 50);
+  EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error " << c.maxError
+                  << ", " << c.aboveTolerance << " above " << tolerance << "; coverage differs at " << c.coverageDiff;
+  if (!ok) writeDiffImages(currentTestName(), gpu, ref);
+}
+
+// --- the lecture's worked diffuse example -------------------------------------------------------
+
+class LectureExample : public GpuTest, public ::testing::WithParamInterface<ShadingMethod> {};
+
+TEST_P(LectureExample, EveryCoveredPixelIsTheWorkedValue) {
+  Result<Scene> scene = loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/lecture_example.json");
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  const ImageF img = render(*scene, {.shading = GetParam()});
+  std::size_t covered = 0;
+  for (const glm::vec4 &p : img.pixels) {
+    if (p.a < 0.5f) continue;
+    ++covered;
+    ASSERT_NEAR(p.r, 0.3535f, 1e-4f);
+    ASSERT_NEAR(p.g, 0.2121f, 1e-4f);
+    ASSERT_NEAR(p.b, 0.0f, 1e-4f);
+  }
+  EXPECT_GT(covered, img.pixels.size() / 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, LectureExample, ::testing::ValuesIn(kAllShadingMethods),
+                         [](const auto &info) { return std::string(toString(info.param)); });
+
+// --- each pipeline against the CPU reference ------------------------------------------------------
+
+struct ReferenceCase {
+  ShadingMethod method;
+  const char *shape;
+  const char *light;
+};
+
+class MatchesReference : public GpuTest, public ::testing::WithParamInterface<ReferenceCase> {};
+
+TEST_P(MatchesReference, WithinTolerance) {
+  const ReferenceCase p = GetParam();
+  Scene s = baseScene();
+  s.objects.push_back(std::string(p.shape) == "sphere" ? sphereObject() : planeObject());
+  s.lights = {ambientLight(), light(p.light)};
+  const ImageF gpu = render(s, {.shading = p.method});
+  const ImageF ref = renderRasterReference(s, {.shading = p.method});
+  expectMatchesReference(gpu, ref, kTolerance);
+}
+
+std::vector<ReferenceCase> referenceCases() {
+  std::vector<ReferenceCase> cases;
+  for (ShadingMethod m : kAllShadingMethods)
+    for (const char *shape : {"sphere", "plane"})
+      for (const char *l : {"point", "directional", "spot"}) cases.push_back({m, shape, l});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Pipelines, MatchesReference, ::testing::ValuesIn(referenceCases()), [](const auto &info) {
+  return std::string(toString(info.param.method)) + "_" + info.param.shape + "_" + info.param.light;
+});
+
+TEST_F(GpuTest, MixedScenePerObjectMethodsAndBlinnMatchReference) {
+  Scene s = baseScene(160);
+  Material blinn = s.materials[0];
+  blinn.specularModel = SpecularModel::Blinn;
+  blinn.shininess = 64;
+  s.materials.push_back(blinn);
+  for (int i = 0; i < 3; ++i) {
+    Object o = sphereObject(16, 8);
+    o.transform.position = {-1.2f + 1.2f * float(i), 0.0f, 0.0f};
+    o.transform.scale = glm::vec3(0.5f);
+    o.shading = kAllShadingMethods[i];
+    o.material = std::uint32_t(i % 2);
+    s.objects.push_back(o);
+  }
+  s.objects.push_back(planeObject());
+  s.lights = {ambientLight(), light("point"), light("directional"), light("spot")};
+  expectMatchesReference(render(s), renderRasterReference(s), kTolerance);
+}
+
+TEST_F(GpuTest, NonUniformAndMirroredTransformsMatchReference) {
+  Scene s = baseScene();
+  Object stretched = sphereObject(32, 16);
+  stretched.transform.scale = {1.4f, 0.6f, 0.8f};
+  stretched.transform.rotationDegrees = {20.0f, 30.0f, 10.0f};
+  stretched.transform.position = {-0.7f, 0.0f, 0.0f};
+  Object mirrored = sphereObject(32, 16);
+  mirrored.transform.scale = {-0.6f, 0.6f, 0.6f};
+  mirrored.transform.position = {0.9f, 0.0f, 0.0f};
+  s.objects = {stretched, mirrored};
+  s.lights = {ambientLight(), light("point")};
+  for (ShadingMethod m : kAllShadingMethods) {
+    SCOPED_TRACE(toString(m));
+    expectMatchesReference(render(s, {.shading = m}), renderRasterReference(s, {.shading = m}), kTolerance);
+  }
+}
+
+// --- flat: one colour per triangle, independent of vertex order -----------------------------------
+
+TEST_F(GpuTest, FlatTrianglesAreUniformAndIndependentOfVertexOrder) {
+  Scene s = baseScene();
+  s.objects.push_back(sphereObject(12, 6));
+  s.lights = {ambientLight(), light("point")};
+  const Mesh mesh = buildMesh(s.objects[0].mesh);
+  Mesh rotated = mesh;
+  for (std::size_t t = 0; t + 2 < rotated.indices.size(); t += 3)
+    std::rotate(rotated.indices.begin() + t, rotated.indices.begin() + t + 1, rotated.indices.begin() + t + 3);
+  const std::vector<Mesh> original{mesh}, rotatedMeshes{rotated};
+  const ImageF a = render(s, {.shading = ShadingMethod::Flat}, ColorFormat::Float32, &original);
+  const ImageF b = render(s, {.shading = ShadingMethod::Flat}, ColorFormat::Float32, &rotatedMeshes);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)))
+      << "rotating each triangle's vertices changed the flat image";
+
+  // Every pixel takes one of the per-triangle colours of the CPU reference, and the reference's
+  // triangles (one colour each) match where both agree on the triangle.
+  const ImageF ref = renderRasterReference(s, {.shading = ShadingMethod::Flat});
+  std::set<std::tuple<float, float, float>> refColours;
+  for (const glm::vec4 &p : ref.pixels)
+    if (p.a > 0.5f) refColours.insert({p.r, p.g, p.b});
+  EXPECT_LE(refColours.size(), mesh.triangleCount());
+  std::set<std::tuple<float, float, float>> gpuColours;
+  for (const glm::vec4 &p : a.pixels)
+    if (p.a > 0.5f) gpuColours.insert({p.r, p.g, p.b});
+  EXPECT_LE(gpuColours.size(), mesh.triangleCount()) << "flat image has more colours than triangles";
+  expectMatchesReference(a, ref, 1e-4f, 0.03); // edge pixels may belong to the neighbouring triangle
+}
+
+// --- Gouraud misses the highlight that Phong finds ----------------------------------------------
+
+TEST_F(GpuTest, GouraudSmearsTheHighlightPhongFinds) {
+  Scene s = baseScene();
+  s.materials[0].specular = glm::vec3(1.0f);
+  s.materials[0].shininess = 64.0f;
+  s.materials[0].diffuse = glm::vec3(0.2f);
+  s.objects.push_back(sphereObject(8, 4));
+  Light l = light("point");
+  l.position = {0.3f, 1.0f, 4.0f}; // highlight lands inside a coarse face, away from vertices
+  l.attenuation = {1.0f, 0.0f, 0.0f};
+  s.lights = {l};
+  const ImageF phong = render(s, {.shading = ShadingMethod::Phong});
+  const ImageF gouraud = render(s, {.shading = ShadingMethod::Gouraud});
+  auto peak = [](const ImageF &img) {
+    float m = 0;
+    for (const glm::vec4 &p : img.pixels)
+      if (p.a > 0.5f) m = std::max(m, p.g);
+    return m;
+  };
+  EXPECT_GT(peak(phong), 0.9f);
+  EXPECT_LT(peak(gouraud), peak(phong) - 0.3f) << "phong " << peak(phong) << ", gouraud " << peak(gouraud);
+}
+
+// --- attenuation and spot values at chosen pixels -------------------------------------------------
+
+// The world point where the ray through pixel (x, y)'s centre meets the plane y = h.
+glm::dvec3 pixelOnPlane(const Scene &s, int x, int y, double h) {
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(projectionMatrix(s.camera, float(s.output.width) / s.output.height) *
+                                                 viewMatrix(s.camera)));
+  const double ndcX = (x + 0.5) / s.output.width * 2.0 - 1.0, ndcY = (y + 0.5) / s.output.height * 2.0 - 1.0;
+  glm::dvec4 nearP = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0), farP = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+  const glm::dvec3 a = glm::dvec3(nearP) / nearP.w, b = glm::dvec3(farP) / farP.w;
+  const double t = (h - a.y) / (b.y - a.y);
+  return a + t * (b - a);
+}
+
+TEST_F(GpuTest, AttenuationAndSpotCutoffFollowTheFormula) {
+  Scene s = baseScene(96);
+  s.camera.position = {0.0f, 4.0f, 0.0f};
+  s.camera.up = {0.0f, 0.0f, -1.0f};
+  s.camera.fovYDegrees = 60.0f;
+  Object plane;
+  plane.mesh.type = MeshType::Plane;
+  plane.mesh.planeSize = {8.0f, 8.0f};
+  s.objects = {plane};
+  Material &m = s.materials[0];
+  m.ambient = glm::vec3(0.3f);
+  m.diffuse = glm::vec3(0.8f);
+  m.specular = glm::vec3(0.0f);
+  Light spot;
+  spot.type = LightType::Spot;
+  spot.position = {0.0f, 1.0f, 0.0f};
+  spot.direction = {0.0f, -1.0f, 0.0f};
+  spot.cutoffDegrees = 40.0f;
+  spot.attenuation = {1.0f, 0.5f, 0.25f};
+  spot.diffuse = glm::vec3(1.0f);
+  spot.ambient = glm::vec3(0.1f);
+  s.lights = {spot};
+  for (ShadingMethod method : {ShadingMethod::Phong, ShadingMethod::Gouraud}) {
+    SCOPED_TRACE(toString(method));
+    const ImageF img = render(s, {.shading = method});
+    int inside = 0, outside = 0;
+    for (int y = 4; y < 96; y += 9)
+      for (int x = 4; x < 96; x += 9) {
+        const glm::dvec3 p = pixelOnPlane(s, x, y, 0.0);
+        const glm::dvec3 toLight = glm::dvec3(spot.position) - p;
+        const double d = glm::length(toLight);
+        const glm::dvec3 l = toLight / d;
+        const double angle = glm::degrees(std::acos(std::clamp(l.y, -1.0, 1.0)));
+        const double ambient = 0.3 * 0.1;
+        if (std::abs(angle - 40.0) < 4.0) continue; // Gouraud interpolates across the cone edge
+        const double f = 1.0 / (1.0 + 0.5 * d + 0.25 * d * d);
+        const double expected = angle < 40.0 ? ambient + f * 0.8 * l.y : ambient;
+        if (method == ShadingMethod::Gouraud && angle < 40.0) continue; // interpolated, not the formula
+        (angle < 40.0 ? inside : outside)++;
+        EXPECT_NEAR(img.at(x, y).r, expected, angle < 40.0 ? 1e-3 : 1e-6) << "pixel " << x << "," << y;
+      }
+    EXPECT_GT(outside, 10);
+    if (method == ShadingMethod::Phong) EXPECT_GT(inside, 5);
+  }
+}
+
+// --- targets, renderers, validation -----------------------------------------------------------------
+
+TEST_F(GpuTest, Srgb8TargetMatchesCpuEncodingOfTheFloatRender) {
+  Scene s = baseScene();
+  s.objects.push_back(sphereObject());
+  s.lights = {ambientLight(), light("point")};
+  const ImageF f = render(s);
+  GpuScene gpuScene = uploadScene(renderer, s);
+  OffscreenTarget target = createOffscreenTarget(context, {s.output.width, s.output.height}, ColorFormat::Srgb8);
+  renderFrame(renderer, gpuScene, s, target);
+  const std::vector<std::uint8_t> bytes = readbackBytes(target);
+  int worst = 0;
+  for (std::size_t i = 0; i < f.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(int(bytes[4 * i + c]) - int(std::lround(linearToSrgb(f.pixels[i][c]) * 255.0f))));
+  EXPECT_LE(worst, 1) << "hardware sRGB encoding differs from ours by more than one step";
+  destroyOffscreenTarget(context, target);
+  destroyGpuScene(renderer, gpuScene);
+}
+
+TEST_F(GpuTest, TwoRenderersInOneProcessAgree) {
+  Result<Renderer> second = createRenderer(context);
+  ASSERT_TRUE(second.ok()) << second.error().message;
+  Scene s = baseScene(64);
+  s.objects.push_back(sphereObject());
+  s.lights = {ambientLight(), light("spot")};
+  const ImageF a = render(s);
+  GpuScene gpuScene = uploadScene(*second, s);
+  OffscreenTarget target = createOffscreenTarget(context, {64, 64}, ColorFormat::Float32);
+  renderFrame(*second, gpuScene, s, target);
+  const ImageF b = readbackImage(target);
+  EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)));
+  destroyOffscreenTarget(context, target);
+  destroyGpuScene(*second, gpuScene);
+  destroyRenderer(*second);
+}
+
+TEST_F(GpuTest, EmptySceneIsBackgroundWithZeroCoverage) {
+  Scene s = baseScene(32);
+  const ImageF img = render(s);
+  for (const glm::vec4 &p : img.pixels) ASSERT_EQ(p, glm::vec4(s.output.background, 0.0f));
+}
+
+TEST_F(GpuTest, TimestampsMeasureAFrame) {
+  Scene s = baseScene(64);
+  s.objects.push_back(sphereObject());
+  s.lights = {light("point")};
+  GpuScene gpuScene = uploadScene(renderer, s);
+  OffscreenTarget target = createOffscreenTarget(context, {64, 64}, ColorFormat::Float32);
+  const FrameTiming t = renderFrame(renderer, gpuScene, s, target);
+  EXPECT_GT(t.gpuMs, 0.0);
+  EXPECT_GE(t.cpuMs, t.gpuMs * 0.5);
+  if (context.hasPipelineStatistics) {
+    ASSERT_TRUE(t.statistics.has_value());
+    EXPECT_GT(t.statistics->fragmentInvocations, 100u);
+    EXPECT_GE(t.statistics->vertexInvocations, 3u);
+  }
+  destroyOffscreenTarget(context, target);
+  destroyGpuScene(renderer, gpuScene);
+}
+
+} // namespace
+} // namespace sl::test

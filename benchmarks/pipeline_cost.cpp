@@ -58,17 +58,21 @@ int main(int argc, char **argv) {
   ColorFormat format = ColorFormat::Float32;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> meshes = {{32, 16}, {128, 64}, {512, 256}};
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--size") && i + 1 < argc) std::sscanf(argv[++i], "%ux%u", &width, &height);
-    else if (!std::strcmp(argv[i], "--lights") && i + 1 < argc) lights = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--rgba8")) format = ColorFormat::Srgb8;
+    if (!std::strcmp(argv[i], "--size") && i + 1 < argc)
+      std::sscanf(argv[++i], "%ux%u", &width, &height);
+    else if (!std::strcmp(argv[i], "--lights") && i + 1 < argc)
+      lights = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--rgba8"))
+      format = ColorFormat::Srgb8;
     else if (!std::strcmp(argv[i], "--mesh") && i + 1 < argc) {
       std::uint32_t seg = 0, rings = 0;
       std::sscanf(argv[++i], "%ux%u", &seg, &rings);
       meshes = {{seg, rings}};
-    }
-    else {
-      std::fprintf(stderr, "usage: bench_pipelines [--size WxH] [--lights N] [--frames N] [--rgba8] [--mesh SEGxRINGS]\n");
+    } else {
+      std::fprintf(stderr, "usage: bench_pipelines [--size WxH] [--lights N] [--frames N] "
+                           "[--rgba8] [--mesh SEGxRINGS]\n");
       return 2;
     }
   }
@@ -84,10 +88,10 @@ int main(int argc, char **argv) {
   }
   OffscreenTarget target = createOffscreenTarget(*context, {width, height}, format);
   std::printf("device: %s\n", context->chosen.name.c_str());
-  std::printf("%ux%u, %s target, %d point lights, median GPU ms of %d frames (3 warm-up)\n", width, height,
-              format == ColorFormat::Float32 ? "RGBA32F" : "RGBA8 sRGB", lights, frames);
-  std::printf("%-10s %9s %9s %9s %9s %9s   %7s %7s %7s\n", "sphere", "triangles", "constant", "flat", "gouraud",
-              "phong", "flat/c", "gour/c", "phong/c");
+  std::printf("%ux%u, %s target, %d point lights, median GPU ms of %d frames (3 warm-up)\n", width,
+              height, format == ColorFormat::Float32 ? "RGBA32F" : "RGBA8 sRGB", lights, frames);
+  std::printf("%-10s %9s %9s %9s %9s %9s   %7s %7s %7s\n", "sphere", "triangles", "constant",
+              "flat", "gouraud", "phong", "flat/c", "gour/c", "phong/c");
   for (auto [seg, rings] : meshes) {
     Scene scene = sphereScene(seg, rings, lights);
     GpuScene gpuScene = uploadScene(*renderer, scene);
@@ -99,12 +103,13 @@ int main(int argc, char **argv) {
     for (int k = 0; k < 4; ++k) {
       for (int w = 0; w < 3; ++w) renderFrame(*renderer, gpuScene, scene, target, options[k]);
       std::vector<double> t;
-      for (int f = 0; f < frames; ++f) t.push_back(renderFrame(*renderer, gpuScene, scene, target, options[k]).gpuMs);
+      for (int f = 0; f < frames; ++f)
+        t.push_back(renderFrame(*renderer, gpuScene, scene, target, options[k]).gpuMs);
       ms[k] = median(t);
     }
     std::printf("%4ux%-5u %9llu %9.2f %9.2f %9.2f %9.2f   %7.2f %7.2f %7.2f\n", seg, rings,
-                (unsigned long long)gpuScene.triangleCount, ms[0], ms[1], ms[2], ms[3], ms[1] / ms[0], ms[2] / ms[0],
-                ms[3] / ms[0]);
+                (unsigned long long)gpuScene.triangleCount, ms[0], ms[1], ms[2], ms[3],
+                ms[1] / ms[0], ms[2] / ms[0], ms[3] / ms[0]);
     destroyGpuScene(*renderer, gpuScene);
   }
   destroyOffscreenTarget(*context, target);

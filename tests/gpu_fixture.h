@@ -29,14 +29,17 @@ protected:
   void TearDown() override {
     destroyRenderer(renderer);
     destroyContext(context); // messages about leaked objects arrive here, so count after it
-    EXPECT_EQ(context.validation->total(), 0u) << "Vulkan validation reported messages (see stderr)";
+    EXPECT_EQ(context.validation->total(), 0u)
+        << "Vulkan validation reported messages (see stderr)";
   }
 
   // Renders `scene` once into a new target of the scene's output size.
-  ImageF render(const Scene &scene, const FrameOptions &options = {}, ColorFormat format = ColorFormat::Float32,
+  ImageF render(const Scene &scene, const FrameOptions &options = {},
+                ColorFormat format = ColorFormat::Float32,
                 const std::vector<Mesh> *meshes = nullptr) {
     GpuScene gpuScene = uploadScene(renderer, scene, meshes);
-    OffscreenTarget target = createOffscreenTarget(context, {scene.output.width, scene.output.height}, format);
+    OffscreenTarget target =
+        createOffscreenTarget(context, {scene.output.width, scene.output.height}, format);
     renderFrame(renderer, gpuScene, scene, target, options);
     ImageF image = readbackImage(target);
     destroyOffscreenTarget(context, target);
@@ -56,10 +59,10 @@ inline std::filesystem::path testOutputDir() {
 }
 
 struct Comparison {
-  std::size_t compared = 0;      // pixels covered in both, away from coverage edges
-  std::size_t coverageDiff = 0;  // covered in one image only
+  std::size_t compared = 0;     // pixels covered in both, away from coverage edges
+  std::size_t coverageDiff = 0; // covered in one image only
   std::size_t aboveTolerance = 0;
-  float maxError = 0;            // over compared pixels, max over channels
+  float maxError = 0; // over compared pixels, max over channels
 };
 
 // Compares RGB where both images cover the pixel and no pixel within one pixel of it changes

@@ -28,7 +28,8 @@ CliRun shadelab(const std::string &args) {
   std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
   CliRun r{-1, ""};
   std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get())) r.output.append(buf.data(), n);
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
+    r.output.append(buf.data(), n);
   const int raw = pclose(pipe.release());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
   return r;
@@ -37,11 +38,14 @@ CliRun shadelab(const std::string &args) {
 class Cli : public ::testing::Test {
 protected:
   void SetUp() override {
-    dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / ("cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) /
+          ("cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
-  std::string scene(const std::string &name) const { return std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/" + name; }
+  std::string scene(const std::string &name) const {
+    return std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/" + name;
+  }
   std::size_t filesIn(const fs::path &d) const {
     std::size_t n = 0;
     for ([[maybe_unused]] auto &e : fs::directory_iterator(d)) ++n;
@@ -66,7 +70,8 @@ TEST_F(Cli, RendersExrWithTheLinearValuesAndPngBeside) {
   EXPECT_NEAR(centre.r, 0.3535f, 1e-4f);
   EXPECT_NEAR(centre.g, 0.2121f, 1e-4f);
   EXPECT_EQ(centre.a, 1.0f);
-  r = shadelab("render " + scene("default.json") + " --shading flat --size 64x48 -o " + png.string());
+  r = shadelab("render " + scene("default.json") + " --shading flat --size 64x48 -o " +
+               png.string());
   ASSERT_EQ(r.status, 0) << r.output;
   Result<ImageF> p = readImage(png);
   ASSERT_TRUE(p.ok()) << p.error().message;
@@ -76,7 +81,8 @@ TEST_F(Cli, RendersExrWithTheLinearValuesAndPngBeside) {
 }
 
 TEST_F(Cli, FramesPrintsTimestampStatistics) {
-  CliRun r = shadelab("render " + scene("default.json") + " --size 96x64 --frames 3 -o " + (dir / "f.png").string());
+  CliRun r = shadelab("render " + scene("default.json") + " --size 96x64 --frames 3 -o " +
+                      (dir / "f.png").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("gpu median"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("first frame"), std::string::npos) << r.output;
@@ -93,7 +99,8 @@ TEST_F(Cli, MissingSceneFailsWithOneLineNamingIt) {
 
 TEST_F(Cli, InvalidSceneNamesTheFieldAndWritesNothing) {
   const fs::path bad = dir / "bad.json", out = dir / "bad.png";
-  std::ofstream(bad) << R"({ "lights": [ { "type": "point", "attenuation": [0, 0, 0] } ], "objects": [] })";
+  std::ofstream(bad)
+      << R"({ "lights": [ { "type": "point", "attenuation": [0, 0, 0] } ], "objects": [] })";
   CliRun r = shadelab("render " + bad.string() + " -o " + out.string());
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(lineCount(r.output), 1) << r.output;
@@ -103,7 +110,8 @@ TEST_F(Cli, InvalidSceneNamesTheFieldAndWritesNothing) {
 }
 
 TEST_F(Cli, UnwritableOrUnknownOutputFailsCleanly) {
-  CliRun r = shadelab("render " + scene("default.json") + " -o " + (dir / "no_such_folder" / "x.png").string());
+  CliRun r = shadelab("render " + scene("default.json") + " -o " +
+                      (dir / "no_such_folder" / "x.png").string());
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(lineCount(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
@@ -114,9 +122,10 @@ TEST_F(Cli, UnwritableOrUnknownOutputFailsCleanly) {
 }
 
 TEST_F(Cli, BadOptionsAreOneLineErrors) {
-  for (const std::string args : {"render " + scene("default.json") + " -o x.png --size 0x10",
-                                 "render " + scene("default.json") + " -o x.png --shading toon",
-                                 "render " + scene("default.json") + " -o x.png --device 99", std::string("frobnicate")}) {
+  for (const std::string &args :
+       {"render " + scene("default.json") + " -o x.png --size 0x10",
+        "render " + scene("default.json") + " -o x.png --shading toon",
+        "render " + scene("default.json") + " -o x.png --device 99", std::string("frobnicate")}) {
     CliRun r = shadelab(args);
     EXPECT_NE(r.status, 0) << args;
     EXPECT_EQ(lineCount(r.output), 1) << args << "\n" << r.output;
@@ -127,7 +136,8 @@ TEST_F(Cli, BadOptionsAreOneLineErrors) {
 TEST_F(Cli, HelpDescribesEveryRenderOption) {
   CliRun r = shadelab("render --help");
   ASSERT_EQ(r.status, 0);
-  for (const char *opt : {"--output", "--shading", "--size", "--device", "--linear", "--frames", "--validation"})
+  for (const char *opt :
+       {"--output", "--shading", "--size", "--device", "--linear", "--frames", "--validation"})
     EXPECT_NE(r.output.find(opt), std::string::npos) << opt;
   r = shadelab("--help");
   EXPECT_EQ(r.status, 0);

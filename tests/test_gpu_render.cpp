@@ -84,13 +84,17 @@ Light light(const std::string &type) {
   return l;
 }
 
-void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float tolerance, double maxDiffFraction = 0.002) {
+void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float tolerance,
+                            double maxDiffFraction = 0.002) {
   const Comparison c = compareImages(gpu, ref, tolerance);
-  const std::size_t covered = std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
-  const bool ok = c.compared > covered / 2 && c.aboveTolerance <= std::size_t(maxDiffFraction * c.compared) &&
+  const std::size_t covered =
+      std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
+  const bool ok = c.compared > covered / 2 &&
+                  c.aboveTolerance <= std::size_t(maxDiffFraction * c.compared) &&
                   c.coverageDiff <= std::max<std::size_t>(8, covered / 50);
-  EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error " << c.maxError
-                  << ", " << c.aboveTolerance << " above " << tolerance << "; coverage differs at " << c.coverageDiff;
+  EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error "
+                  << c.maxError << ", " << c.aboveTolerance << " above " << tolerance
+                  << "; coverage differs at " << c.coverageDiff;
   if (!ok) writeDiffImages(currentTestName(), gpu, ref);
 }
 
@@ -99,7 +103,8 @@ void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float toleranc
 class LectureExample : public GpuTest, public ::testing::WithParamInterface<ShadingMethod> {};
 
 TEST_P(LectureExample, EveryCoveredPixelIsTheWorkedValue) {
-  Result<Scene> scene = loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/lecture_example.json");
+  Result<Scene> scene =
+      loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/lecture_example.json");
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   const ImageF img = render(*scene, {.shading = GetParam()});
   std::size_t covered = 0;
@@ -116,7 +121,8 @@ TEST_P(LectureExample, EveryCoveredPixelIsTheWorkedValue) {
 INSTANTIATE_TEST_SUITE_P(AllMethods, LectureExample, ::testing::ValuesIn(kAllShadingMethods),
                          [](const auto &info) { return std::string(toString(info.param)); });
 
-// --- each pipeline against the CPU reference ------------------------------------------------------
+// --- each pipeline against the CPU reference
+// ------------------------------------------------------
 
 struct ReferenceCase {
   ShadingMethod method;
@@ -144,9 +150,11 @@ std::vector<ReferenceCase> referenceCases() {
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(Pipelines, MatchesReference, ::testing::ValuesIn(referenceCases()), [](const auto &info) {
-  return std::string(toString(info.param.method)) + "_" + info.param.shape + "_" + info.param.light;
-});
+INSTANTIATE_TEST_SUITE_P(Pipelines, MatchesReference, ::testing::ValuesIn(referenceCases()),
+                         [](const auto &info) {
+                           return std::string(toString(info.param.method)) + "_" +
+                                  info.param.shape + "_" + info.param.light;
+                         });
 
 TEST_F(GpuTest, MixedScenePerObjectMethodsAndBlinnMatchReference) {
   Scene s = baseScene(160);
@@ -180,11 +188,13 @@ TEST_F(GpuTest, NonUniformAndMirroredTransformsMatchReference) {
   s.lights = {ambientLight(), light("point")};
   for (ShadingMethod m : kAllShadingMethods) {
     SCOPED_TRACE(toString(m));
-    expectMatchesReference(render(s, {.shading = m}), renderRasterReference(s, {.shading = m}), kTolerance);
+    expectMatchesReference(render(s, {.shading = m}), renderRasterReference(s, {.shading = m}),
+                           kTolerance);
   }
 }
 
-// --- flat: one colour per triangle, independent of vertex order -----------------------------------
+// --- flat: one colour per triangle, independent of vertex order
+// -----------------------------------
 
 TEST_F(GpuTest, FlatTrianglesAreUniformAndIndependentOfVertexOrder) {
   Scene s = baseScene();
@@ -193,10 +203,12 @@ TEST_F(GpuTest, FlatTrianglesAreUniformAndIndependentOfVertexOrder) {
   const Mesh mesh = buildMesh(s.objects[0].mesh);
   Mesh rotated = mesh;
   for (std::size_t t = 0; t + 2 < rotated.indices.size(); t += 3)
-    std::rotate(rotated.indices.begin() + t, rotated.indices.begin() + t + 1, rotated.indices.begin() + t + 3);
+    std::rotate(rotated.indices.begin() + t, rotated.indices.begin() + t + 1,
+                rotated.indices.begin() + t + 3);
   const std::vector<Mesh> original{mesh}, rotatedMeshes{rotated};
   const ImageF a = render(s, {.shading = ShadingMethod::Flat}, ColorFormat::Float32, &original);
-  const ImageF b = render(s, {.shading = ShadingMethod::Flat}, ColorFormat::Float32, &rotatedMeshes);
+  const ImageF b =
+      render(s, {.shading = ShadingMethod::Flat}, ColorFormat::Float32, &rotatedMeshes);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());
   EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)))
       << "rotating each triangle's vertices changed the flat image";
@@ -211,8 +223,10 @@ TEST_F(GpuTest, FlatTrianglesAreUniformAndIndependentOfVertexOrder) {
   std::set<std::tuple<float, float, float>> gpuColours;
   for (const glm::vec4 &p : a.pixels)
     if (p.a > 0.5f) gpuColours.insert({p.r, p.g, p.b});
-  EXPECT_LE(gpuColours.size(), mesh.triangleCount()) << "flat image has more colours than triangles";
-  expectMatchesReference(a, ref, 1e-4f, 0.03); // edge pixels may belong to the neighbouring triangle
+  EXPECT_LE(gpuColours.size(), mesh.triangleCount())
+      << "flat image has more colours than triangles";
+  expectMatchesReference(a, ref, 1e-4f,
+                         0.03); // edge pixels may belong to the neighbouring triangle
 }
 
 // --- Gouraud misses the highlight that Phong finds ----------------------------------------------
@@ -236,17 +250,21 @@ TEST_F(GpuTest, GouraudSmearsTheHighlightPhongFinds) {
     return m;
   };
   EXPECT_GT(peak(phong), 0.9f);
-  EXPECT_LT(peak(gouraud), peak(phong) - 0.3f) << "phong " << peak(phong) << ", gouraud " << peak(gouraud);
+  EXPECT_LT(peak(gouraud), peak(phong) - 0.3f)
+      << "phong " << peak(phong) << ", gouraud " << peak(gouraud);
 }
 
-// --- attenuation and spot values at chosen pixels -------------------------------------------------
+// --- attenuation and spot values at chosen pixels
+// -------------------------------------------------
 
 // The world point where the ray through pixel (x, y)'s centre meets the plane y = h.
 glm::dvec3 pixelOnPlane(const Scene &s, int x, int y, double h) {
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(projectionMatrix(s.camera, float(s.output.width) / s.output.height) *
-                                                 viewMatrix(s.camera)));
-  const double ndcX = (x + 0.5) / s.output.width * 2.0 - 1.0, ndcY = (y + 0.5) / s.output.height * 2.0 - 1.0;
-  glm::dvec4 nearP = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0), farP = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(
+      projectionMatrix(s.camera, float(s.output.width) / s.output.height) * viewMatrix(s.camera)));
+  const double ndcX = (x + 0.5) / s.output.width * 2.0 - 1.0,
+               ndcY = (y + 0.5) / s.output.height * 2.0 - 1.0;
+  glm::dvec4 nearP = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0),
+             farP = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
   const glm::dvec3 a = glm::dvec3(nearP) / nearP.w, b = glm::dvec3(farP) / farP.w;
   const double t = (h - a.y) / (b.y - a.y);
   return a + t * (b - a);
@@ -289,16 +307,21 @@ TEST_F(GpuTest, AttenuationAndSpotCutoffFollowTheFormula) {
         if (std::abs(angle - 40.0) < 4.0) continue; // Gouraud interpolates across the cone edge
         const double f = 1.0 / (1.0 + 0.5 * d + 0.25 * d * d);
         const double expected = angle < 40.0 ? ambient + f * 0.8 * l.y : ambient;
-        if (method == ShadingMethod::Gouraud && angle < 40.0) continue; // interpolated, not the formula
+        if (method == ShadingMethod::Gouraud && angle < 40.0)
+          continue; // interpolated, not the formula
         (angle < 40.0 ? inside : outside)++;
-        EXPECT_NEAR(img.at(x, y).r, expected, angle < 40.0 ? 1e-3 : 1e-6) << "pixel " << x << "," << y;
+        EXPECT_NEAR(img.at(x, y).r, expected, angle < 40.0 ? 1e-3 : 1e-6)
+            << "pixel " << x << "," << y;
       }
     EXPECT_GT(outside, 10);
-    if (method == ShadingMethod::Phong) EXPECT_GT(inside, 5);
+    if (method == ShadingMethod::Phong) {
+      EXPECT_GT(inside, 5);
+    }
   }
 }
 
-// --- targets, renderers, validation -----------------------------------------------------------------
+// --- targets, renderers, validation
+// -----------------------------------------------------------------
 
 TEST_F(GpuTest, Srgb8TargetMatchesCpuEncodingOfTheFloatRender) {
   Scene s = baseScene();
@@ -306,13 +329,15 @@ TEST_F(GpuTest, Srgb8TargetMatchesCpuEncodingOfTheFloatRender) {
   s.lights = {ambientLight(), light("point")};
   const ImageF f = render(s);
   GpuScene gpuScene = uploadScene(renderer, s);
-  OffscreenTarget target = createOffscreenTarget(context, {s.output.width, s.output.height}, ColorFormat::Srgb8);
+  OffscreenTarget target =
+      createOffscreenTarget(context, {s.output.width, s.output.height}, ColorFormat::Srgb8);
   renderFrame(renderer, gpuScene, s, target);
   const std::vector<std::uint8_t> bytes = readbackBytes(target);
   int worst = 0;
   for (std::size_t i = 0; i < f.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c)
-      worst = std::max(worst, std::abs(int(bytes[4 * i + c]) - int(std::lround(linearToSrgb(f.pixels[i][c]) * 255.0f))));
+      worst = std::max(worst, std::abs(int(bytes[4 * i + c]) -
+                                       int(std::lround(linearToSrgb(f.pixels[i][c]) * 255.0f))));
   EXPECT_LE(worst, 1) << "hardware sRGB encoding differs from ours by more than one step";
   destroyOffscreenTarget(context, target);
   destroyGpuScene(renderer, gpuScene);

@@ -17,8 +17,10 @@ namespace sl {
 namespace {
 
 std::map<std::string, long> reflectOffsets(std::string *blockSizes) {
-  const std::string cmd = std::string(SHADELAB_GLSLANG) + " -V --target-env vulkan1.3 -l -q "
-                          "--reflect-all-block-variables -I" SHADELAB_SOURCE_DIR "/shaders/include " +
+  const std::string cmd = std::string(SHADELAB_GLSLANG) +
+                          " -V --target-env vulkan1.3 -l -q "
+                          "--reflect-all-block-variables -I" SHADELAB_SOURCE_DIR
+                          "/shaders/include " +
                           SHADELAB_SOURCE_DIR "/tests/layout_probe.comp -o /dev/null 2>&1";
   std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
   std::map<std::string, long> offsets;
@@ -57,7 +59,8 @@ TEST(Layout, CxxStructsMatchGlslangReflection) {
   EXPECT_EQ(offset("frame.lights[0].attenuation"), lights + long(offsetof(GpuLight, attenuation)));
   EXPECT_EQ(offset("frame.lights[1].position"), lights + long(sizeof(GpuLight)));
   const std::string last = "frame.lights[" + std::to_string(kMaxLights - 1) + "].attenuation";
-  EXPECT_EQ(offset(last), lights + long((kMaxLights - 1) * sizeof(GpuLight) + offsetof(GpuLight, attenuation)));
+  EXPECT_EQ(offset(last),
+            lights + long((kMaxLights - 1) * sizeof(GpuLight) + offsetof(GpuLight, attenuation)));
 
   EXPECT_EQ(offset("objects[0].model"), long(offsetof(GpuObject, model)));
   EXPECT_EQ(offset("objects[0].normalMatrix"), long(offsetof(GpuObject, normalMatrix)));
@@ -65,9 +68,12 @@ TEST(Layout, CxxStructsMatchGlslangReflection) {
   EXPECT_EQ(offset("faces[0].center"), long(offsetof(GpuFace, center)));
   EXPECT_EQ(offset("faces[0].normal"), long(offsetof(GpuFace, normal)));
   EXPECT_EQ(offset("push.object"), long(offsetof(GpuDrawConstants, object)));
-  EXPECT_EQ(offset("push.material.ambient"), long(offsetof(GpuDrawConstants, material) + offsetof(GpuMaterial, ambient)));
-  EXPECT_EQ(offset("push.material.diffuse"), long(offsetof(GpuDrawConstants, material) + offsetof(GpuMaterial, diffuse)));
-  EXPECT_EQ(offset("push.material.specular"), long(offsetof(GpuDrawConstants, material) + offsetof(GpuMaterial, specular)));
+  EXPECT_EQ(offset("push.material.ambient"),
+            long(offsetof(GpuDrawConstants, material) + offsetof(GpuMaterial, ambient)));
+  EXPECT_EQ(offset("push.material.diffuse"),
+            long(offsetof(GpuDrawConstants, material) + offsetof(GpuMaterial, diffuse)));
+  EXPECT_EQ(offset("push.material.specular"),
+            long(offsetof(GpuDrawConstants, material) + offsetof(GpuMaterial, specular)));
 
   // Block sizes: "FrameBlock: offset -1, type ffffffff, size 12400, ..."
   auto blockSize = [&](const std::string &block) {

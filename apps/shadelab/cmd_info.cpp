@@ -21,16 +21,19 @@ int runInfo(const DeviceOptions &o) {
   GpuContext &c = *created;
   std::printf("Vulkan devices:\n");
   for (const DeviceDescription &d : c.devices)
-    std::printf("  %c %u: %s (%s, Vulkan %u.%u.%u, %s)%s\n", d.index == c.chosen.index ? '*' : ' ', d.index,
-                d.name.c_str(), toString(d.type), VK_API_VERSION_MAJOR(d.apiVersion), VK_API_VERSION_MINOR(d.apiVersion),
-                VK_API_VERSION_PATCH(d.apiVersion), d.driver.c_str(), d.usable ? "" : " [not usable]");
+    std::printf("  %c %u: %s (%s, Vulkan %u.%u.%u, %s)%s\n", d.index == c.chosen.index ? '*' : ' ',
+                d.index, d.name.c_str(), toString(d.type), VK_API_VERSION_MAJOR(d.apiVersion),
+                VK_API_VERSION_MINOR(d.apiVersion), VK_API_VERSION_PATCH(d.apiVersion),
+                d.driver.c_str(), d.usable ? "" : " [not usable]");
   const VkPhysicalDeviceLimits &l = c.properties.limits;
   std::printf("chosen: %u: %s\n", c.chosen.index, c.chosen.name.c_str());
   std::printf("  max image size:          %u\n", l.maxImageDimension2D);
   std::printf("  max uniform buffer:      %u bytes\n", l.maxUniformBufferRange);
   std::printf("  max push constants:      %u bytes\n", l.maxPushConstantsSize);
-  std::printf("  colour sample counts:    %s\n", sampleCounts(l.framebufferColorSampleCounts).c_str());
-  std::printf("  max anisotropy:          %.0f%s\n", l.maxSamplerAnisotropy, c.hasAnisotropy ? "" : " (unsupported)");
+  std::printf("  colour sample counts:    %s\n",
+              sampleCounts(l.framebufferColorSampleCounts).c_str());
+  std::printf("  max anisotropy:          %.0f%s\n", l.maxSamplerAnisotropy,
+              c.hasAnisotropy ? "" : " (unsupported)");
   std::printf("  timestamp period:        %.3f ns\n", l.timestampPeriod);
   std::printf("  pipeline statistics:     %s\n", c.hasPipelineStatistics ? "yes" : "no");
   std::printf("  validation:              %s\n", c.validationEnabled ? "on" : "off");

@@ -64,7 +64,8 @@ int runRender(const RenderOptions &o) {
   std::optional<ShadingMethod> shading;
   if (!o.shading.empty()) {
     shading = parseShadingMethod(o.shading);
-    if (!shading) return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
+    if (!shading)
+      return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
   }
   if (!o.size.empty()) {
     Result<VkExtent2D> size = parseSize(o.size);
@@ -75,7 +76,8 @@ int runRender(const RenderOptions &o) {
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
   Session s;
-  Result<GpuContext> context = createContext({.validation = o.device.validation, .device = o.device.device});
+  Result<GpuContext> context =
+      createContext({.validation = o.device.validation, .device = o.device.device});
   if (!context) return fail(context.error().message);
   s.context = std::move(*context);
   const std::uint32_t maxDim = s.context.properties.limits.maxImageDimension2D;
@@ -87,7 +89,9 @@ int runRender(const RenderOptions &o) {
   s.renderer = std::move(*renderer);
   s.gpuScene = uploadScene(s.renderer, scene);
   const bool floatOutput = isFloatImageFormat(o.output);
-  const ColorFormat format = floatOutput ? ColorFormat::Float32 : o.linear ? ColorFormat::Unorm8 : ColorFormat::Srgb8;
+  const ColorFormat format = floatOutput ? ColorFormat::Float32
+                             : o.linear  ? ColorFormat::Unorm8
+                                         : ColorFormat::Srgb8;
   s.target = createOffscreenTarget(s.context, {scene.output.width, scene.output.height}, format);
 
   const FrameOptions frameOptions{.shading = shading};
@@ -100,20 +104,26 @@ int runRender(const RenderOptions &o) {
       cpu.push_back(t.cpuMs);
     }
     std::printf("device: %s\n", s.context.chosen.name.c_str());
-    std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(), scene.output.width,
-                scene.output.height, (unsigned long long)s.gpuScene.triangleCount, scene.lights.size());
-    std::printf("first frame: gpu %.3f ms, cpu %.3f ms (includes shader compilation)\n", first.gpuMs, first.cpuMs);
-    std::printf("%d frames: gpu median %.3f ms (min %.3f, max %.3f); cpu median %.3f ms (min %.3f, max %.3f)\n",
+    std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(),
+                scene.output.width, scene.output.height,
+                (unsigned long long)s.gpuScene.triangleCount, scene.lights.size());
+    std::printf("first frame: gpu %.3f ms, cpu %.3f ms (includes shader compilation)\n",
+                first.gpuMs, first.cpuMs);
+    std::printf("%d frames: gpu median %.3f ms (min %.3f, max %.3f); cpu median %.3f ms (min %.3f, "
+                "max %.3f)\n",
                 o.frames, median(gpu), *std::min_element(gpu.begin(), gpu.end()),
-                *std::max_element(gpu.begin(), gpu.end()), median(cpu), *std::min_element(cpu.begin(), cpu.end()),
+                *std::max_element(gpu.begin(), gpu.end()), median(cpu),
+                *std::min_element(cpu.begin(), cpu.end()),
                 *std::max_element(cpu.begin(), cpu.end()));
   }
-  const Result<void> written = floatOutput ? writeImage(o.output, readbackImage(s.target))
-                                           : writeImage8(o.output, scene.output.width, scene.output.height,
-                                                         readbackBytes(s.target));
+  const Result<void> written =
+      floatOutput
+          ? writeImage(o.output, readbackImage(s.target))
+          : writeImage8(o.output, scene.output.width, scene.output.height, readbackBytes(s.target));
   if (!written) return fail(written.error().message);
   if (s.context.validation->total() > 0)
-    return fail(fmt::format("{} Vulkan validation messages (see above)", s.context.validation->total()));
+    return fail(
+        fmt::format("{} Vulkan validation messages (see above)", s.context.validation->total()));
   return 0;
 }
 
@@ -127,11 +137,14 @@ Command addRenderCommand(CLI::App &app) {
                   "output image; the extension picks the format: .exr/.hdr/.pfm hold linear float "
                   "values unclamped, others (.png, .jpg, .tif, ...) are 8-bit sRGB")
       ->required();
-  cmd->add_option("--shading", o->shading, "override every object's method: flat, gouraud or phong");
+  cmd->add_option("--shading", o->shading,
+                  "override every object's method: flat, gouraud or phong");
   cmd->add_option("--size", o->size, "override the output size, WIDTHxHEIGHT");
-  cmd->add_flag("--linear", o->linear, "8-bit outputs hold the clamped linear values, not sRGB-encoded");
-  cmd->add_option("--frames", o->frames,
-                  "render N more frames after the first and print GPU (timestamp) and CPU times per frame")
+  cmd->add_flag("--linear", o->linear,
+                "8-bit outputs hold the clamped linear values, not sRGB-encoded");
+  cmd->add_option(
+         "--frames", o->frames,
+         "render N more frames after the first and print GPU (timestamp) and CPU times per frame")
       ->check(CLI::Range(0, 100000));
   addDeviceOptions(*cmd, o->device);
   return [o] { return runRender(*o); };

@@ -23,7 +23,8 @@ int fail(const std::string &message) {
 } // namespace sl::app
 
 int main(int argc, char **argv) {
-  CLI::App app{"shadelab: classic lighting, materials and shading (flat, Gouraud, Phong) on Vulkan"};
+  CLI::App app{
+      "shadelab: classic lighting, materials and shading (flat, Gouraud, Phong) on Vulkan"};
   app.require_subcommand(1);
   app.fallthrough(); // subcommands inherit it: `shadelab render ... -v` works too
   app.set_version_flag("--version", "shadelab 0.1.0");

@@ -9,33 +9,39 @@
 
 namespace sl {
 
-std::uint32_t findMemoryType(const GpuContext &c, std::uint32_t typeBits, VkMemoryPropertyFlags flags) {
+std::uint32_t findMemoryType(const GpuContext &c, std::uint32_t typeBits,
+                             VkMemoryPropertyFlags flags) {
   for (std::uint32_t i = 0; i < c.memoryProperties.memoryTypeCount; ++i)
-    if ((typeBits & (1u << i)) && (c.memoryProperties.memoryTypes[i].propertyFlags & flags) == flags)
+    if ((typeBits & (1u << i)) &&
+        (c.memoryProperties.memoryTypes[i].propertyFlags & flags) == flags)
       return i;
   std::fprintf(stderr, "no Vulkan memory type with flags 0x%x\n", flags);
   std::abort();
 }
 
-Buffer createBuffer(const GpuContext &c, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use) {
+Buffer createBuffer(const GpuContext &c, VkDeviceSize size, VkBufferUsageFlags usage,
+                    MemoryUse use) {
   Buffer b;
   b.size = size;
-  const VkBufferCreateInfo info{.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO,
-                                .size = size,
-                                .usage = usage | (use == MemoryUse::DeviceLocal ? VK_BUFFER_USAGE_TRANSFER_DST_BIT : 0),
-                                .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
+  const VkBufferCreateInfo info{
+      .sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO,
+      .size = size,
+      .usage = usage | (use == MemoryUse::DeviceLocal ? VK_BUFFER_USAGE_TRANSFER_DST_BIT : 0),
+      .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
   VK_CHECK(vkCreateBuffer(c.device, &info, nullptr, &b.buffer));
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(c.device, b.buffer, &req);
-  const VkMemoryPropertyFlags flags = use == MemoryUse::HostVisible
-                                          ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                          : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+  const VkMemoryPropertyFlags flags =
+      use == MemoryUse::HostVisible
+          ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+          : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
   const VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                    .allocationSize = req.size,
                                    .memoryTypeIndex = findMemoryType(c, req.memoryTypeBits, flags)};
   VK_CHECK(vkAllocateMemory(c.device, &alloc, nullptr, &b.memory));
   VK_CHECK(vkBindBufferMemory(c.device, b.buffer, b.memory, 0));
-  if (use == MemoryUse::HostVisible) VK_CHECK(vkMapMemory(c.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+  if (use == MemoryUse::HostVisible)
+    VK_CHECK(vkMapMemory(c.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
   return b;
 }
 
@@ -45,7 +51,8 @@ void destroyBuffer(const GpuContext &c, Buffer &b) {
   b = Buffer{};
 }
 
-void uploadBuffer(const GpuContext &c, Buffer &dst, const void *data, VkDeviceSize size, VkDeviceSize dstOffset) {
+void uploadBuffer(const GpuContext &c, Buffer &dst, const void *data, VkDeviceSize size,
+                  VkDeviceSize dstOffset) {
   if (size == 0) return;
   if (dst.mapped) {
     std::memcpy(static_cast<char *>(dst.mapped) + dstOffset, data, size);

@@ -22,7 +22,8 @@ enum class MemoryUse {
   HostVisible, // written or read by the CPU directly (uniforms, readback); coherent
 };
 
-Buffer createBuffer(const GpuContext &c, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use);
+Buffer createBuffer(const GpuContext &c, VkDeviceSize size, VkBufferUsageFlags usage,
+                    MemoryUse use);
 void destroyBuffer(const GpuContext &c, Buffer &buffer);
 
 // Copies `size` bytes into a device-local buffer through a temporary staging buffer (one-shot
@@ -30,6 +31,7 @@ void destroyBuffer(const GpuContext &c, Buffer &buffer);
 void uploadBuffer(const GpuContext &c, Buffer &dst, const void *data, VkDeviceSize size,
                   VkDeviceSize dstOffset = 0);
 
-std::uint32_t findMemoryType(const GpuContext &c, std::uint32_t typeBits, VkMemoryPropertyFlags flags);
+std::uint32_t findMemoryType(const GpuContext &c, std::uint32_t typeBits,
+                             VkMemoryPropertyFlags flags);
 
 } // namespace sl

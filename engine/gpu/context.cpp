@@ -36,17 +36,23 @@ bool hasLayer(const char *name) {
   vkEnumerateInstanceLayerProperties(&count, nullptr);
   std::vector<VkLayerProperties> layers(count);
   vkEnumerateInstanceLayerProperties(&count, layers.data());
-  return std::any_of(layers.begin(), layers.end(),
-                     [&](const VkLayerProperties &l) { return std::strcmp(l.layerName, name) == 0; });
+  return std::any_of(layers.begin(), layers.end(), [&](const VkLayerProperties &l) {
+    return std::strcmp(l.layerName, name) == 0;
+  });
 }
 
 int typeRank(VkPhysicalDeviceType type) {
   switch (type) {
-  case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
-  case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 3;
-  case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-  case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
-  default: return 0;
+  case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+    return 4;
+  case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+    return 3;
+  case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+    return 2;
+  case VK_PHYSICAL_DEVICE_TYPE_CPU:
+    return 1;
+  default:
+    return 0;
   }
 }
 
@@ -76,11 +82,14 @@ Result<std::uint32_t> chooseDevice(const std::vector<DeviceDescription> &devices
       const bool match = numeric ? std::to_string(d.index) == selector
                                  : lower(d.name).find(lower(selector)) != std::string::npos;
       if (!match) continue;
-      if (!d.usable) return Error{fmt::format("device {} ({}) lacks Vulkan 1.3 or a graphics+compute queue", d.index, d.name)};
+      if (!d.usable)
+        return Error{fmt::format("device {} ({}) lacks Vulkan 1.3 or a graphics+compute queue",
+                                 d.index, d.name)};
       return d.index;
     }
     std::string names;
-    for (const DeviceDescription &d : devices) names += fmt::format("{}{}: {}", names.empty() ? "" : ", ", d.index, d.name);
+    for (const DeviceDescription &d : devices)
+      names += fmt::format("{}{}: {}", names.empty() ? "" : ", ", d.index, d.name);
     return Error{fmt::format("no Vulkan device matches '{}' (devices: {})", selector, names)};
   }
   std::optional<std::uint32_t> best;
@@ -94,11 +103,16 @@ Result<std::uint32_t> chooseDevice(const std::vector<DeviceDescription> &devices
 
 const char *toString(VkPhysicalDeviceType type) {
   switch (type) {
-  case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
-  case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
-  case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
-  case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
-  default: return "other";
+  case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+    return "discrete GPU";
+  case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+    return "integrated GPU";
+  case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+    return "virtual GPU";
+  case VK_PHYSICAL_DEVICE_TYPE_CPU:
+    return "CPU";
+  default:
+    return "other";
   }
 }
 
@@ -111,6 +125,12 @@ Result<GpuContext> createContext(const ContextOptions &options) {
   if (validation && !hasLayer(kValidationLayer))
     return Error{"validation requested but VK_LAYER_KHRONOS_validation is not installed "
                  "(package vulkan-validationlayers)"};
+#ifndef NDEBUG
+  // Debug builds validate whenever the layer is installed (SHADELAB_VALIDATION=0 opts out).
+  const char *envOff = std::getenv("SHADELAB_VALIDATION");
+  if (!validation && !(envOff && std::strcmp(envOff, "0") == 0) && hasLayer(kValidationLayer))
+    validation = true;
+#endif
 
   const VkApplicationInfo app{.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO,
                               .pApplicationName = options.application.c_str(),
@@ -152,8 +172,10 @@ Result<GpuContext> createContext(const ContextOptions &options) {
   std::vector<VkPhysicalDevice> physical(count);
   vkEnumeratePhysicalDevices(c.instance, &count, physical.data());
   for (std::uint32_t i = 0; i < count; ++i) {
-    VkPhysicalDeviceDriverProperties driver{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
-    VkPhysicalDeviceProperties2 props{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, .pNext = &driver};
+    VkPhysicalDeviceDriverProperties driver{
+        .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
+                                      .pNext = &driver};
     vkGetPhysicalDeviceProperties2(physical[i], &props);
     c.devices.push_back({.index = i,
                          .name = props.properties.deviceName,
@@ -182,12 +204,13 @@ Result<GpuContext> createContext(const ContextOptions &options) {
   c.hasAnisotropy = supported.samplerAnisotropy;
   VkPhysicalDeviceFeatures enabled{.samplerAnisotropy = supported.samplerAnisotropy,
                                    .pipelineStatisticsQuery = supported.pipelineStatisticsQuery};
-  VkPhysicalDeviceVulkan13Features features13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
-                                              .synchronization2 = VK_TRUE,
-                                              .dynamicRendering = VK_TRUE,
-                                              // Required by Vulkan 1.3; lets workgroup sizes be
-                                              // constants from config.h (LocalSizeId).
-                                              .maintenance4 = VK_TRUE};
+  VkPhysicalDeviceVulkan13Features features13{
+      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+      .synchronization2 = VK_TRUE,
+      .dynamicRendering = VK_TRUE,
+      // Required by Vulkan 1.3; lets workgroup sizes be
+      // constants from config.h (LocalSizeId).
+      .maintenance4 = VK_TRUE};
   const float priority = 1.0f;
   const VkDeviceQueueCreateInfo queueInfo{.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,
                                           .queueFamilyIndex = c.queueFamily,
@@ -198,7 +221,8 @@ Result<GpuContext> createContext(const ContextOptions &options) {
                                       .queueCreateInfoCount = 1,
                                       .pQueueCreateInfos = &queueInfo,
                                       .pEnabledFeatures = &enabled};
-  if (VkResult r = vkCreateDevice(c.physicalDevice, &deviceInfo, nullptr, &c.device); r != VK_SUCCESS) {
+  if (VkResult r = vkCreateDevice(c.physicalDevice, &deviceInfo, nullptr, &c.device);
+      r != VK_SUCCESS) {
     const std::string name = c.chosen.name;
     destroyContext(c);
     return Error{fmt::format("cannot create a device on '{}': {}", name, vkResultName(r))};

@@ -6,7 +6,8 @@
 // synchronization2).
 //
 // Validation: with ContextOptions::validation (tests always set it; SHADELAB_VALIDATION=1 sets it
-// for the apps) the Khronos validation layer is enabled and every message it sends of severity
+// for the apps; Debug builds set it whenever the layer is installed, unless SHADELAB_VALIDATION=0)
+// the Khronos validation layer is enabled and every message it sends of severity
 // warning or error is written to the log and counted in GpuContext::validation. A test fails when
 // the count is not zero.
 #include <atomic>
@@ -24,7 +25,7 @@ namespace sl {
 
 struct ContextOptions {
   bool validation = false;
-  std::string device;      // selector; empty: SHADELAB_DEVICE, else the best device
+  std::string device; // selector; empty: SHADELAB_DEVICE, else the best device
   std::string application = "shadelab";
 };
 
@@ -39,7 +40,7 @@ struct DeviceDescription {
   std::string name;
   VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
   std::uint32_t apiVersion = 0;
-  std::string driver; // driver name and info
+  std::string driver;  // driver name and info
   bool usable = false; // Vulkan 1.3 with a graphics+compute queue
 };
 const char *toString(VkPhysicalDeviceType type);
@@ -67,6 +68,8 @@ Result<GpuContext> createContext(const ContextOptions &options);
 void destroyContext(GpuContext &context); // waits for the device to be idle first
 
 // Milliseconds per timestamp tick.
-inline double timestampPeriodMs(const GpuContext &c) { return c.properties.limits.timestampPeriod * 1e-6; }
+inline double timestampPeriodMs(const GpuContext &c) {
+  return c.properties.limits.timestampPeriod * 1e-6;
+}
 
 } // namespace sl

@@ -10,16 +10,21 @@ VkDescriptorSetLayout createDescriptorSetLayout(const GpuContext &c,
                                                 const std::vector<DescriptorBinding> &bindings) {
   std::vector<VkDescriptorSetLayoutBinding> vk;
   for (const DescriptorBinding &b : bindings)
-    vk.push_back({.binding = b.binding, .descriptorType = b.type, .descriptorCount = 1, .stageFlags = b.stages});
-  const VkDescriptorSetLayoutCreateInfo info{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                             .bindingCount = std::uint32_t(vk.size()),
-                                             .pBindings = vk.data()};
+    vk.push_back({.binding = b.binding,
+                  .descriptorType = b.type,
+                  .descriptorCount = 1,
+                  .stageFlags = b.stages});
+  const VkDescriptorSetLayoutCreateInfo info{
+      .sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+      .bindingCount = std::uint32_t(vk.size()),
+      .pBindings = vk.data()};
   VkDescriptorSetLayout layout;
   VK_CHECK(vkCreateDescriptorSetLayout(c.device, &info, nullptr, &layout));
   return layout;
 }
 
-VkDescriptorPool createDescriptorPool(const GpuContext &c, const std::vector<DescriptorBinding> &bindings,
+VkDescriptorPool createDescriptorPool(const GpuContext &c,
+                                      const std::vector<DescriptorBinding> &bindings,
                                       std::uint32_t sets) {
   std::map<VkDescriptorType, std::uint32_t> counts;
   for (const DescriptorBinding &b : bindings) counts[b.type] += sets;
@@ -34,7 +39,8 @@ VkDescriptorPool createDescriptorPool(const GpuContext &c, const std::vector<Des
   return pool;
 }
 
-VkDescriptorSet allocateDescriptorSet(const GpuContext &c, VkDescriptorPool pool, VkDescriptorSetLayout layout) {
+VkDescriptorSet allocateDescriptorSet(const GpuContext &c, VkDescriptorPool pool,
+                                      VkDescriptorSetLayout layout) {
   const VkDescriptorSetAllocateInfo info{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
                                          .descriptorPool = pool,
                                          .descriptorSetCount = 1,

@@ -21,9 +21,11 @@ VkDescriptorSetLayout createDescriptorSetLayout(const GpuContext &c,
                                                 const std::vector<DescriptorBinding> &bindings);
 
 // A pool sized for `sets` sets of exactly these bindings.
-VkDescriptorPool createDescriptorPool(const GpuContext &c, const std::vector<DescriptorBinding> &bindings,
+VkDescriptorPool createDescriptorPool(const GpuContext &c,
+                                      const std::vector<DescriptorBinding> &bindings,
                                       std::uint32_t sets);
-VkDescriptorSet allocateDescriptorSet(const GpuContext &c, VkDescriptorPool pool, VkDescriptorSetLayout layout);
+VkDescriptorSet allocateDescriptorSet(const GpuContext &c, VkDescriptorPool pool,
+                                      VkDescriptorSetLayout layout);
 
 // Points `binding` of `set` at the whole of `buffer`.
 void writeBufferDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32_t binding,

@@ -10,8 +10,8 @@ namespace sl {
 
 namespace {
 bool isDepthFormat(VkFormat f) {
-  return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D24_UNORM_S8_UINT ||
-         f == VK_FORMAT_D32_SFLOAT_S8_UINT;
+  return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM ||
+         f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
 }
 } // namespace
 
@@ -21,8 +21,8 @@ bool supportsFormat(const GpuContext &c, VkFormat format, VkFormatFeatureFlags f
   return (props.optimalTilingFeatures & features) == features;
 }
 
-Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent, VkImageUsageFlags usage,
-                    std::uint32_t mipLevels) {
+Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
+                    VkImageUsageFlags usage, std::uint32_t mipLevels) {
   Image img;
   img.format = format;
   img.extent = extent;
@@ -42,10 +42,10 @@ Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent, VkI
   VK_CHECK(vkCreateImage(c.device, &info, nullptr, &img.image));
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(c.device, img.image, &req);
-  const VkMemoryAllocateInfo alloc{
-      .sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
-      .allocationSize = req.size,
-      .memoryTypeIndex = findMemoryType(c, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
+  const VkMemoryAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
+                                   .allocationSize = req.size,
+                                   .memoryTypeIndex = findMemoryType(
+                                       c, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
   VK_CHECK(vkAllocateMemory(c.device, &alloc, nullptr, &img.memory));
   VK_CHECK(vkBindImageMemory(c.device, img.image, img.memory, 0));
   const VkImageViewCreateInfo viewInfo{
@@ -68,18 +68,19 @@ void destroyImage(const GpuContext &c, Image &img) {
 void transitionImage(VkCommandBuffer cmd, const Image &image, VkImageLayout from, VkImageLayout to,
                      VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                      VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-  const VkImageMemoryBarrier2 barrier{
-      .sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
-      .srcStageMask = srcStage,
-      .srcAccessMask = srcAccess,
-      .dstStageMask = dstStage,
-      .dstAccessMask = dstAccess,
-      .oldLayout = from,
-      .newLayout = to,
-      .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
-      .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
-      .image = image.image,
-      .subresourceRange = {.aspectMask = image.aspect, .levelCount = image.mipLevels, .layerCount = 1}};
+  const VkImageMemoryBarrier2 barrier{.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
+                                      .srcStageMask = srcStage,
+                                      .srcAccessMask = srcAccess,
+                                      .dstStageMask = dstStage,
+                                      .dstAccessMask = dstAccess,
+                                      .oldLayout = from,
+                                      .newLayout = to,
+                                      .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                                      .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                                      .image = image.image,
+                                      .subresourceRange = {.aspectMask = image.aspect,
+                                                           .levelCount = image.mipLevels,
+                                                           .layerCount = 1}};
   const VkDependencyInfo dep{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
                              .imageMemoryBarrierCount = 1,
                              .pImageMemoryBarriers = &barrier};
@@ -88,19 +89,24 @@ void transitionImage(VkCommandBuffer cmd, const Image &image, VkImageLayout from
 
 Image createTexture2D(const GpuContext &c, VkFormat format, VkExtent2D extent, const void *texels,
                       VkDeviceSize byteSize) {
-  Image img = createImage2D(c, format, extent, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  Buffer staging = createBuffer(c, byteSize, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::HostVisible);
+  Image img = createImage2D(c, format, extent,
+                            VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  Buffer staging =
+      createBuffer(c, byteSize, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::HostVisible);
   std::memcpy(staging.mapped, texels, byteSize);
   VkCommandBuffer cmd = beginOneShot(c);
   transitionImage(cmd, img, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  const VkBufferImageCopy region{.imageSubresource = {.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT, .layerCount = 1},
-                                 .imageExtent = {extent.width, extent.height, 1}};
-  vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-  transitionImage(cmd, img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  const VkBufferImageCopy region{
+      .imageSubresource = {.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT, .layerCount = 1},
+      .imageExtent = {extent.width, extent.height, 1}};
+  vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                         &region);
+  transitionImage(cmd, img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   endOneShot(c, cmd);
   destroyBuffer(c, staging);
   return img;

@@ -19,8 +19,8 @@ struct Image {
   VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
 };
 
-Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent, VkImageUsageFlags usage,
-                    std::uint32_t mipLevels = 1);
+Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
+                    VkImageUsageFlags usage, std::uint32_t mipLevels = 1);
 void destroyImage(const GpuContext &c, Image &image);
 
 // Whole-image layout transition (synchronization2), all mip levels.

@@ -10,9 +10,12 @@ namespace sl {
 
 VkFormat toVkFormat(ColorFormat f) {
   switch (f) {
-  case ColorFormat::Float32: return VK_FORMAT_R32G32B32A32_SFLOAT;
-  case ColorFormat::Srgb8: return VK_FORMAT_R8G8B8A8_SRGB;
-  case ColorFormat::Unorm8: return VK_FORMAT_R8G8B8A8_UNORM;
+  case ColorFormat::Float32:
+    return VK_FORMAT_R32G32B32A32_SFLOAT;
+  case ColorFormat::Srgb8:
+    return VK_FORMAT_R8G8B8A8_SRGB;
+  case ColorFormat::Unorm8:
+    return VK_FORMAT_R8G8B8A8_UNORM;
   }
   return VK_FORMAT_UNDEFINED;
 }
@@ -39,14 +42,17 @@ void destroyOffscreenTarget(const GpuContext &c, OffscreenTarget &t) {
 }
 
 void recordReadback(VkCommandBuffer cmd, const OffscreenTarget &t) {
-  transitionImage(cmd, t.color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-  const VkBufferImageCopy region{.imageSubresource = {.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT, .layerCount = 1},
-                                 .imageExtent = {t.extent.width, t.extent.height, 1}};
-  vkCmdCopyImageToBuffer(cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.readback.buffer, 1, &region);
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                VK_ACCESS_2_HOST_READ_BIT);
+  transitionImage(
+      cmd, t.color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+  const VkBufferImageCopy region{
+      .imageSubresource = {.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT, .layerCount = 1},
+      .imageExtent = {t.extent.width, t.extent.height, 1}};
+  vkCmdCopyImageToBuffer(cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                         t.readback.buffer, 1, &region);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
 }
 
 std::vector<std::uint8_t> readbackBytes(const OffscreenTarget &t) {
@@ -63,7 +69,8 @@ ImageF readbackImage(const OffscreenTarget &t) {
   const auto *p = static_cast<const std::uint8_t *>(t.readback.mapped);
   for (std::size_t i = 0; i < img.pixels.size(); ++i) {
     glm::vec4 v = glm::vec4(p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3]) / 255.0f;
-    if (t.format == ColorFormat::Srgb8) v = glm::vec4(srgbToLinear(v.r), srgbToLinear(v.g), srgbToLinear(v.b), v.a);
+    if (t.format == ColorFormat::Srgb8)
+      v = glm::vec4(srgbToLinear(v.r), srgbToLinear(v.g), srgbToLinear(v.b), v.a);
     img.pixels[i] = v;
   }
   return img;

@@ -36,7 +36,8 @@ OffscreenTarget createOffscreenTarget(const GpuContext &c, VkExtent2D extent, Co
 void destroyOffscreenTarget(const GpuContext &c, OffscreenTarget &t);
 
 // Records the copy of the colour image (in COLOR_ATTACHMENT_OPTIMAL after rendering) into the
-// readback buffer, with the barriers that make it visible to the host once the submission completes.
+// readback buffer, with the barriers that make it visible to the host once the submission
+// completes.
 void recordReadback(VkCommandBuffer cmd, const OffscreenTarget &t);
 
 // After the recorded readback completed: the raw texels (rows top to bottom, tightly packed).

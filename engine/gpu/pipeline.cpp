@@ -14,7 +14,8 @@ struct Specialization {
 
 void fill(Specialization &s, const std::vector<SpecConstant> &constants) {
   for (const SpecConstant &k : constants) {
-    s.entries.push_back({.constantID = k.id, .offset = std::uint32_t(4 * s.data.size()), .size = 4});
+    s.entries.push_back(
+        {.constantID = k.id, .offset = std::uint32_t(4 * s.data.size()), .size = 4});
     s.data.push_back(k.value);
   }
   s.info = {.mapEntryCount = std::uint32_t(s.entries.size()),
@@ -26,7 +27,8 @@ void fill(Specialization &s, const std::vector<SpecConstant> &constants) {
 
 VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout setLayout,
                                       std::uint32_t pushConstantBytes) {
-  const VkPushConstantRange range{.stageFlags = VK_SHADER_STAGE_ALL, .offset = 0, .size = pushConstantBytes};
+  const VkPushConstantRange range{
+      .stageFlags = VK_SHADER_STAGE_ALL, .offset = 0, .size = pushConstantBytes};
   const VkPipelineLayoutCreateInfo info{.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
                                         .setLayoutCount = 1,
                                         .pSetLayouts = &setLayout,
@@ -37,7 +39,8 @@ VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout
   return layout;
 }
 
-VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc, VkPipelineCache cache) {
+VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc,
+                                  VkPipelineCache cache) {
   Specialization spec;
   fill(spec, desc.specialization);
   const VkPipelineShaderStageCreateInfo stages[] = {
@@ -52,13 +55,15 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
        .pName = "main",
        .pSpecializationInfo = &spec.info}};
 
-  const VkVertexInputBindingDescription binding{.binding = 0, .stride = sizeof(Vertex),
-                                                .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputBindingDescription binding{
+      .binding = 0, .stride = sizeof(Vertex), .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
   std::vector<VkVertexInputAttributeDescription> attributes;
   if (desc.vertexInputs & kVertexPosition)
-    attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, position))});
+    attributes.push_back(
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, position))});
   if (desc.vertexInputs & kVertexNormal)
-    attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, normal))});
+    attributes.push_back(
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, normal))});
   if (desc.vertexInputs & kVertexUv)
     attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, std::uint32_t(offsetof(Vertex, uv))});
   const VkPipelineVertexInputStateCreateInfo vertexInput{
@@ -70,9 +75,10 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
   const VkPipelineInputAssemblyStateCreateInfo inputAssembly{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
       .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
-  const VkPipelineViewportStateCreateInfo viewport{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
-                                                   .viewportCount = 1,
-                                                   .scissorCount = 1};
+  const VkPipelineViewportStateCreateInfo viewport{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+      .viewportCount = 1,
+      .scissorCount = 1};
   const VkPipelineRasterizationStateCreateInfo raster{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
       .polygonMode = VK_POLYGON_MODE_FILL,
@@ -82,26 +88,30 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
   const VkPipelineMultisampleStateCreateInfo multisample{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
       .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
-  const VkPipelineDepthStencilStateCreateInfo depth{.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
-                                                    .depthTestEnable = VK_TRUE,
-                                                    .depthWriteEnable = VK_TRUE,
-                                                    .depthCompareOp = VK_COMPARE_OP_LESS};
+  const VkPipelineDepthStencilStateCreateInfo depth{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+      .depthTestEnable = VK_TRUE,
+      .depthWriteEnable = VK_TRUE,
+      .depthCompareOp = VK_COMPARE_OP_LESS};
   const VkPipelineColorBlendAttachmentState blendAttachment{
       .blendEnable = VK_FALSE,
-      .colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                        VK_COLOR_COMPONENT_A_BIT};
-  const VkPipelineColorBlendStateCreateInfo blend{.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-                                                  .attachmentCount = 1,
-                                                  .pAttachments = &blendAttachment};
+      .colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                        VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT};
+  const VkPipelineColorBlendStateCreateInfo blend{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+      .attachmentCount = 1,
+      .pAttachments = &blendAttachment};
   const VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
                                           VK_DYNAMIC_STATE_FRONT_FACE};
-  const VkPipelineDynamicStateCreateInfo dynamic{.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                                 .dynamicStateCount = 3,
-                                                 .pDynamicStates = dynamicStates};
-  const VkPipelineRenderingCreateInfo rendering{.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
-                                                .colorAttachmentCount = 1,
-                                                .pColorAttachmentFormats = &desc.colorFormat,
-                                                .depthAttachmentFormat = desc.depthFormat};
+  const VkPipelineDynamicStateCreateInfo dynamic{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+      .dynamicStateCount = 3,
+      .pDynamicStates = dynamicStates};
+  const VkPipelineRenderingCreateInfo rendering{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+      .colorAttachmentCount = 1,
+      .pColorAttachmentFormats = &desc.colorFormat,
+      .depthAttachmentFormat = desc.depthFormat};
   const VkGraphicsPipelineCreateInfo info{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
                                           .pNext = &rendering,
                                           .stageCount = 2,
@@ -120,8 +130,10 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
   return pipeline;
 }
 
-VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader, VkPipelineLayout layout,
-                                 const std::vector<SpecConstant> &specialization, VkPipelineCache cache) {
+VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader,
+                                 VkPipelineLayout layout,
+                                 const std::vector<SpecConstant> &specialization,
+                                 VkPipelineCache cache) {
   Specialization spec;
   fill(spec, specialization);
   const VkComputePipelineCreateInfo info{

@@ -35,10 +35,13 @@ struct GraphicsPipelineDesc {
   VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;
 };
 
-VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc, VkPipelineCache cache);
+VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc,
+                                  VkPipelineCache cache);
 
-VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader, VkPipelineLayout layout,
-                                 const std::vector<SpecConstant> &specialization, VkPipelineCache cache);
+VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader,
+                                 VkPipelineLayout layout,
+                                 const std::vector<SpecConstant> &specialization,
+                                 VkPipelineCache cache);
 
 VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout setLayout,
                                       std::uint32_t pushConstantBytes);

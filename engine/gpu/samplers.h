@@ -14,7 +14,7 @@ enum class StockSampler {
   LinearRepeat,
   NearestMirror,
   LinearMirror,
-  NearestClamp,  // clamp to edge
+  NearestClamp, // clamp to edge
   LinearClamp,
   NearestBorder, // clamp to an opaque black border
   LinearBorder,

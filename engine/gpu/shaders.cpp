@@ -23,8 +23,9 @@ Result<std::filesystem::path> findShaderDirectory() {
   candidates.push_back(exeDir / ".." / "share" / "shadelab" / "shaders");
   for (const auto &dir : candidates)
     if (std::filesystem::exists(dir / "phong.frag.spv")) return dir;
-  return Error{fmt::format("cannot find the compiled shaders (looked in {}/shaders; set SHADELAB_SHADER_DIR)",
-                           exeDir.string())};
+  return Error{fmt::format(
+      "cannot find the compiled shaders (looked in {}/shaders; set SHADELAB_SHADER_DIR)",
+      exeDir.string())};
 }
 
 Result<std::vector<std::uint32_t>> loadSpirv(const std::filesystem::path &file) {
@@ -35,7 +36,8 @@ Result<std::vector<std::uint32_t>> loadSpirv(const std::filesystem::path &file) 
   std::vector<std::uint32_t> code(std::size_t(size) / 4);
   in.seekg(0);
   in.read(reinterpret_cast<char *>(code.data()), size);
-  if (!in || code[0] != 0x07230203u) return Error{fmt::format("{}: not a SPIR-V file", file.string())};
+  if (!in || code[0] != 0x07230203u)
+    return Error{fmt::format("{}: not a SPIR-V file", file.string())};
   return code;
 }
 

@@ -30,7 +30,8 @@ void endTimestamp(VkCommandBuffer cmd, const TimestampPool &p, std::uint32_t pai
 
 double readTimestampMs(const GpuContext &c, const TimestampPool &p, std::uint32_t pair) {
   std::uint64_t ticks[2] = {};
-  VK_CHECK(vkGetQueryPoolResults(c.device, p.pool, 2 * pair, 2, sizeof(ticks), ticks, sizeof(std::uint64_t),
+  VK_CHECK(vkGetQueryPoolResults(c.device, p.pool, 2 * pair, 2, sizeof(ticks), ticks,
+                                 sizeof(std::uint64_t),
                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
   return double(ticks[1] - ticks[0]) * timestampPeriodMs(c);
 }

@@ -8,7 +8,8 @@ namespace sl {
 const char *vkResultName(VkResult result) {
   switch (result) {
 #define SL_CASE(x)                                                                                 \
-  case x: return #x;
+  case x:                                                                                          \
+    return #x;
     SL_CASE(VK_SUCCESS)
     SL_CASE(VK_NOT_READY)
     SL_CASE(VK_TIMEOUT)
@@ -33,7 +34,8 @@ const char *vkResultName(VkResult result) {
     SL_CASE(VK_SUBOPTIMAL_KHR)
     SL_CASE(VK_ERROR_OUT_OF_DATE_KHR)
 #undef SL_CASE
-  default: return "VK_ERROR_(unknown)";
+  default:
+    return "VK_ERROR_(unknown)";
   }
 }
 

@@ -13,5 +13,6 @@ const char *vkResultName(VkResult result);
 #define VK_CHECK(call)                                                                             \
   do {                                                                                             \
     VkResult vkCheckResult_ = (call);                                                              \
-    if (vkCheckResult_ != VK_SUCCESS) ::sl::vkCheckFailed(vkCheckResult_, #call, __FILE__, __LINE__); \
+    if (vkCheckResult_ != VK_SUCCESS)                                                              \
+      ::sl::vkCheckFailed(vkCheckResult_, #call, __FILE__, __LINE__);                              \
   } while (0)

@@ -26,8 +26,8 @@ fs::path temporaryPath(const fs::path &path) {
 
 // Writes `pixels` (channels × width × height of `type`) to a temporary file in the format that
 // `path`'s extension names, then renames it over `path`.
-Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height, int channels,
-                         OIIO::TypeDesc type, const void *pixels, bool srgb) {
+Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height,
+                         int channels, OIIO::TypeDesc type, const void *pixels, bool srgb) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) return Error{fmt::format("{}: no image format for this extension", path.string())};
@@ -43,7 +43,8 @@ Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_
   std::error_code ec;
   if (!wrote || !closed) {
     fs::remove(tmp, ec);
-    return Error{fmt::format("{}: cannot write: {}", path.string(), wrote ? out->geterror() : writeError)};
+    return Error{
+        fmt::format("{}: cannot write: {}", path.string(), wrote ? out->geterror() : writeError)};
   }
   fs::rename(tmp, path, ec);
   if (ec) {
@@ -60,7 +61,9 @@ float linearToSrgb(float v) {
   return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
-float srgbToLinear(float s) { return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); }
+float srgbToLinear(float s) {
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
 
 bool isFloatImageFormat(const fs::path &path) {
   const std::string e = lowerExtension(path);
@@ -71,11 +74,13 @@ Result<void> checkOutputPath(const fs::path &path) {
   if (path.empty() || path.filename().empty()) return Error{"output path is empty"};
   auto probe = OIIO::ImageOutput::create(path.string());
   if (!probe)
-    return Error{fmt::format("{}: unknown image format '{}' (use .png, .exr, .jpg, .tif, .hdr, ...)",
-                             path.string(), path.extension().string())};
+    return Error{
+        fmt::format("{}: unknown image format '{}' (use .png, .exr, .jpg, .tif, .hdr, ...)",
+                    path.string(), path.extension().string())};
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return Error{fmt::format("{}: folder {} does not exist", path.string(), dir.string())};
+  if (!fs::is_directory(dir, ec))
+    return Error{fmt::format("{}: folder {} does not exist", path.string(), dir.string())};
   if (::access(dir.c_str(), W_OK) != 0)
     return Error{fmt::format("{}: folder {} is not writable", path.string(), dir.string())};
   if (fs::is_directory(path, ec)) return Error{fmt::format("{}: is a folder", path.string())};
@@ -84,7 +89,8 @@ Result<void> checkOutputPath(const fs::path &path) {
 
 Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) {
   if (isFloatImageFormat(path))
-    return writeAtomic(path, image.width, image.height, 4, OIIO::TypeDesc::FLOAT, image.pixels.data(), false);
+    return writeAtomic(path, image.width, image.height, 4, OIIO::TypeDesc::FLOAT,
+                       image.pixels.data(), false);
   std::vector<std::uint8_t> rgb(image.pixels.size() * 3);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
@@ -92,7 +98,8 @@ Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) 
       const float e = linear ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : linearToSrgb(v);
       rgb[3 * i + c] = std::uint8_t(std::lround(e * 255.0f));
     }
-  return writeAtomic(path, image.width, image.height, 3, OIIO::TypeDesc::UINT8, rgb.data(), !linear);
+  return writeAtomic(path, image.width, image.height, 3, OIIO::TypeDesc::UINT8, rgb.data(),
+                     !linear);
 }
 
 Result<void> writeImage8(const fs::path &path, std::uint32_t width, std::uint32_t height,
@@ -113,7 +120,8 @@ Result<ImageF> readImage(const fs::path &path, bool linear) {
     return Error{fmt::format("{}: cannot read image: {}", path.string(), in->geterror())};
   const bool decode = !linear && spec.format.basetype != OIIO::TypeDesc::FLOAT &&
                       spec.format.basetype != OIIO::TypeDesc::HALF;
-  ImageF img = makeImage(std::uint32_t(spec.width), std::uint32_t(spec.height), glm::vec4(0, 0, 0, 1));
+  ImageF img =
+      makeImage(std::uint32_t(spec.width), std::uint32_t(spec.height), glm::vec4(0, 0, 0, 1));
   for (std::size_t i = 0; i < img.pixels.size(); ++i) {
     glm::vec4 &p = img.pixels[i];
     for (int c = 0; c < std::min(channels, 4); ++c) {

@@ -20,11 +20,12 @@ bool isFloatImageFormat(const std::filesystem::path &path);
 Result<void> checkOutputPath(const std::filesystem::path &path);
 
 // Linear float image -> file. 8-bit formats are clamped to [0,1] and sRGB-encoded unless linear.
-Result<void> writeImage(const std::filesystem::path &path, const ImageF &image, bool linear = false);
+Result<void> writeImage(const std::filesystem::path &path, const ImageF &image,
+                        bool linear = false);
 
 // Already-encoded 8-bit RGBA texels (e.g. read back from an RGBA8 sRGB target) -> 8-bit file (RGB).
-Result<void> writeImage8(const std::filesystem::path &path, std::uint32_t width, std::uint32_t height,
-                         const std::vector<std::uint8_t> &rgba);
+Result<void> writeImage8(const std::filesystem::path &path, std::uint32_t width,
+                         std::uint32_t height, const std::vector<std::uint8_t> &rgba);
 
 // Any file OpenImageIO reads, as linear float RGBA (8-bit files are taken to be sRGB-encoded
 // unless linear; a missing alpha channel becomes 1).

@@ -22,7 +22,7 @@ struct RasterReferenceOptions {
   std::optional<ShadingMethod> shading; // overrides every object's method when set
   std::uint32_t width = 0;              // 0: the scene's output size
   std::uint32_t height = 0;
-  unsigned threads = 0;                 // 0: hardware concurrency
+  unsigned threads = 0; // 0: hardware concurrency
 };
 
 ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &options = {});

@@ -29,8 +29,8 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
     gpu::GpuObject g{};
     g.model = model;
     g.normalMatrix = glm::mat4(normalMatrix(model));
-    g.offsets = glm::uvec4(std::uint32_t(faces.size()), mesh.triangleCount(), std::uint32_t(indices.size()),
-                           std::uint32_t(vertices.size()));
+    g.offsets = glm::uvec4(std::uint32_t(faces.size()), mesh.triangleCount(),
+                           std::uint32_t(indices.size()), std::uint32_t(vertices.size()));
     objects.push_back(g);
     s.draws.push_back({.objectIndex = i,
                        .method = obj.shading.value_or(scene.output.shading),
@@ -46,7 +46,8 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
     indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
     faces.insert(faces.end(), meshFaces.begin(), meshFaces.end());
   }
-  auto deviceBuffer = [&](Buffer &b, const void *data, std::size_t bytes, VkBufferUsageFlags usage) {
+  auto deviceBuffer = [&](Buffer &b, const void *data, std::size_t bytes,
+                          VkBufferUsageFlags usage) {
     b = createBuffer(c, atLeast16(bytes), usage, MemoryUse::DeviceLocal);
     uploadBuffer(c, b, data, bytes);
   };
@@ -55,11 +56,14 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   deviceBuffer(s.indices, indices.data(), indices.size() * 4,
                VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  deviceBuffer(s.faces, faces.data(), faces.size() * sizeof(gpu::GpuFace), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  deviceBuffer(s.objects, objects.data(), objects.size() * sizeof(gpu::GpuObject), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  s.faceColors = createBuffer(c, atLeast16(faces.size() * sizeof(glm::vec4)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                              MemoryUse::DeviceLocal);
-  s.frame = createBuffer(c, sizeof(gpu::GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::HostVisible);
+  deviceBuffer(s.faces, faces.data(), faces.size() * sizeof(gpu::GpuFace),
+               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  deviceBuffer(s.objects, objects.data(), objects.size() * sizeof(gpu::GpuObject),
+               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  s.faceColors = createBuffer(c, atLeast16(faces.size() * sizeof(glm::vec4)),
+                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
+  s.frame = createBuffer(c, sizeof(gpu::GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                         MemoryUse::HostVisible);
 
   const std::vector<DescriptorBinding> bindings = {
       {std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
@@ -70,20 +74,28 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
       {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0}};
   s.descriptorPool = createDescriptorPool(c, bindings, 1);
   s.descriptorSet = allocateDescriptorSet(c, s.descriptorPool, r.setLayout);
-  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, s.frame);
-  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.objects);
-  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaces, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faces);
-  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaceColors, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faceColors);
-  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.vertices);
-  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.indices);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                        s.frame);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                        s.objects);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaces, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                        s.faces);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaceColors,
+                        VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.faceColors);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingVertices,
+                        VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.vertices);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                        s.indices);
   return s;
 }
 
 void destroyGpuScene(const Renderer &r, GpuScene &s) {
   const GpuContext &c = *r.context;
   vkDeviceWaitIdle(c.device);
-  if (s.descriptorPool) vkDestroyDescriptorPool(c.device, s.descriptorPool, nullptr); // frees the set
-  for (Buffer *b : {&s.vertices, &s.indices, &s.faces, &s.faceColors, &s.objects, &s.frame}) destroyBuffer(c, *b);
+  if (s.descriptorPool)
+    vkDestroyDescriptorPool(c.device, s.descriptorPool, nullptr); // frees the set
+  for (Buffer *b : {&s.vertices, &s.indices, &s.faces, &s.faceColors, &s.objects, &s.frame})
+    destroyBuffer(c, *b);
   s = GpuScene{};
 }
 

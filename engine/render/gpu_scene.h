@@ -16,14 +16,14 @@ namespace sl {
 
 struct DrawItem {
   std::uint32_t objectIndex;
-  ShadingMethod method;       // the object's own, or the scene output's
-  gpu::GpuMaterial material;  // its material, packed (goes into the push constants)
-  SpecularModel specular;     // its material's specular model
+  ShadingMethod method;      // the object's own, or the scene output's
+  gpu::GpuMaterial material; // its material, packed (goes into the push constants)
+  SpecularModel specular;    // its material's specular model
   std::uint32_t firstIndex;
   std::uint32_t indexCount;
   std::int32_t vertexOffset;
   std::uint32_t faceCount;
-  bool flipWinding;           // mirrored transform: front faces wind clockwise
+  bool flipWinding; // mirrored transform: front faces wind clockwise
 };
 
 struct GpuScene {
@@ -41,7 +41,8 @@ struct GpuScene {
 
 // Builds every object's mesh from its MeshDesc, or takes meshes[i] for objects[i] when given
 // (meshes from files, or test meshes).
-GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Mesh> *meshes = nullptr);
+GpuScene uploadScene(const Renderer &r, const Scene &scene,
+                     const std::vector<Mesh> *meshes = nullptr);
 void destroyGpuScene(const Renderer &r, GpuScene &s);
 
 // Camera and lights for the next frame (aspect = width / height of the target).

@@ -21,8 +21,8 @@ void recordFlatPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const L
   for (const DrawItem &d : s.draws) {
     if (kindFor(d, o) != PipelineKind::Flat || d.faceCount == 0) continue;
     if (!any) {
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.pipelineLayout, 0, 1, &s.descriptorSet, 0,
-                              nullptr);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.pipelineLayout, 0, 1,
+                              &s.descriptorSet, 0, nullptr);
       any = true;
     }
     VkPipeline p = flatComputePipeline(r, lights, d.specular);
@@ -50,13 +50,16 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   beginStatistics(cmd, r.statistics);
   recordFlatPass(r, s, cmd, lights, o);
 
-  transitionImage(cmd, target.color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  transitionImage(cmd, target.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  transitionImage(cmd, target.color, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  transitionImage(
+      cmd, target.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+      VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
   const glm::vec3 bg = scene.output.background;
   const VkRenderingAttachmentInfo colorAttachment{
       .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
@@ -65,12 +68,13 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
       .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
       .clearValue = {.color = {{bg.r, bg.g, bg.b, 0.0f}}}}; // alpha 0: background (coverage)
-  const VkRenderingAttachmentInfo depthAttachment{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
-                                                  .imageView = target.depth.view,
-                                                  .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                                  .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
-                                                  .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
-                                                  .clearValue = {.depthStencil = {1.0f, 0}}};
+  const VkRenderingAttachmentInfo depthAttachment{
+      .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+      .imageView = target.depth.view,
+      .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+      .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+      .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+      .clearValue = {.depthStencil = {1.0f, 0}}};
   const VkRenderingInfo rendering{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
                                   .renderArea = {{0, 0}, target.extent},
                                   .layerCount = 1,
@@ -78,7 +82,8 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
                                   .pColorAttachments = &colorAttachment,
                                   .pDepthAttachment = &depthAttachment};
   vkCmdBeginRendering(cmd, &rendering);
-  const VkViewport viewport{0, 0, float(target.extent.width), float(target.extent.height), 0.0f, 1.0f};
+  const VkViewport viewport{0,    0,   float(target.extent.width), float(target.extent.height),
+                            0.0f, 1.0f};
   const VkRect2D scissor{{0, 0}, target.extent};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
@@ -86,15 +91,16 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
     const VkDeviceSize zero = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &s.vertices.buffer, &zero);
     vkCmdBindIndexBuffer(cmd, s.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1, &s.descriptorSet, 0,
-                            nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
+                            &s.descriptorSet, 0, nullptr);
   }
   VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
     const PipelineKind kind = kindFor(d, o);
     VkPipeline p = graphicsPipeline(r, {kind, lights, d.specular, target.color.format});
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
-    vkCmdSetFrontFace(cmd, d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    vkCmdSetFrontFace(cmd,
+                      d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
     const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
     if (kind == PipelineKind::Flat) // vertices pulled through the index buffer (shaders/flat.vert)
@@ -110,7 +116,8 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   waitFrame(c, r.frame);
 
   FrameTiming t;
-  t.cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  t.cpuMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   t.gpuMs = readTimestampMs(c, r.timestamps, 0);
   t.statistics = readStatistics(c, r.statistics);
   return t;

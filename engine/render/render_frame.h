@@ -25,7 +25,7 @@ struct FrameTiming {
   std::optional<PipelineStats> statistics;
 };
 
-FrameTiming renderFrame(Renderer &r, GpuScene &gpuScene, const Scene &scene, OffscreenTarget &target,
-                        const FrameOptions &options = {});
+FrameTiming renderFrame(Renderer &r, GpuScene &gpuScene, const Scene &scene,
+                        OffscreenTarget &target, const FrameOptions &options = {});
 
 } // namespace sl

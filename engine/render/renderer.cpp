@@ -11,18 +11,23 @@ namespace sl {
 
 namespace {
 
-constexpr const char *kShaderFiles[] = {"position.vert", "flat.vert",    "flat_faces.comp", "flat.frag", "constant.frag",
-                                        "gouraud.vert",  "gouraud.frag", "phong.vert",      "phong.frag"};
+constexpr const char *kShaderFiles[] = {"position.vert", "flat.vert",     "flat_faces.comp",
+                                        "flat.frag",     "constant.frag", "gouraud.vert",
+                                        "gouraud.frag",  "phong.vert",    "phong.frag"};
 
 std::vector<DescriptorBinding> setBindings() {
-  const VkShaderStageFlags all = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+  const VkShaderStageFlags all =
+      VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
   return {{std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
           {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, all},
-          {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
+          {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_COMPUTE_BIT},
           {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
            VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT},
-          {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-          {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}};
+          {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_VERTEX_BIT},
+          {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_VERTEX_BIT}};
 }
 
 std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
@@ -34,8 +39,9 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
-  return fmt::format("{}{} a{} d{} p{} s{} {}", toString(k.kind), suffix, k.lights.ambient, k.lights.directional,
-                     k.lights.point, k.lights.spot, k.specular == SpecularModel::Blinn ? "blinn" : "phong");
+  return fmt::format("{}{} a{} d{} p{} s{} {}", toString(k.kind), suffix, k.lights.ambient,
+                     k.lights.directional, k.lights.point, k.lights.spot,
+                     k.specular == SpecularModel::Blinn ? "blinn" : "phong");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -46,19 +52,26 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 const char *toString(PipelineKind kind) {
   switch (kind) {
-  case PipelineKind::Flat: return "flat";
-  case PipelineKind::Gouraud: return "gouraud";
-  case PipelineKind::Phong: return "phong";
-  case PipelineKind::Constant: return "constant";
+  case PipelineKind::Flat:
+    return "flat";
+  case PipelineKind::Gouraud:
+    return "gouraud";
+  case PipelineKind::Phong:
+    return "phong";
+  case PipelineKind::Constant:
+    return "constant";
   }
   return "?";
 }
 
 PipelineKind toPipelineKind(ShadingMethod method) {
   switch (method) {
-  case ShadingMethod::Flat: return PipelineKind::Flat;
-  case ShadingMethod::Gouraud: return PipelineKind::Gouraud;
-  case ShadingMethod::Phong: return PipelineKind::Phong;
+  case ShadingMethod::Flat:
+    return PipelineKind::Flat;
+  case ShadingMethod::Gouraud:
+    return PipelineKind::Gouraud;
+  case ShadingMethod::Phong:
+    return PipelineKind::Phong;
   }
   return PipelineKind::Phong;
 }
@@ -139,10 +152,11 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
 
 VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular) {
   const PipelineVariantKey key{PipelineKind::Flat, lights, specular, VK_FORMAT_UNDEFINED};
-  if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end()) return it->second;
+  if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end())
+    return it->second;
   const auto t0 = std::chrono::steady_clock::now();
-  VkPipeline p = createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"), r.pipelineLayout,
-                                       specialization(key), r.pipelineCache);
+  VkPipeline p = createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"),
+                                       r.pipelineLayout, specialization(key), r.pipelineCache);
   r.creations.push_back({variantName(key, "-faces"), msSince(t0)});
   r.flatComputePipelines[key] = p;
   return p;

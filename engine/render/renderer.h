@@ -34,8 +34,8 @@ struct PipelineVariantKey {
   VkFormat colorFormat; // VK_FORMAT_UNDEFINED for the flat compute pass
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
-      return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point, k.lights.spot, k.specular,
-                        k.colorFormat);
+      return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
+                        k.lights.spot, k.specular, k.colorFormat);
     };
     return t(*this) < t(o);
   }

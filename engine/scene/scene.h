@@ -1,7 +1,7 @@
 #pragma once
-// The scene model: what a scene file (docs/scene-format.md) describes, after validation. Plain data;
-// the loader (scene_loader.h) guarantees every value is finite and in range, so renderers need not
-// check again. Units: angles in degrees, distances in scene units, colours linear RGB.
+// The scene model: what a scene file (docs/scene-format.md) describes, after validation. Plain
+// data; the loader (scene_loader.h) guarantees every value is finite and in range, so renderers
+// need not check again. Units: angles in degrees, distances in scene units, colours linear RGB.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -19,7 +19,8 @@ namespace sl {
 enum class ShadingMethod : std::uint32_t { Flat, Gouraud, Phong };
 inline constexpr ShadingMethod kAllShadingMethods[] = {ShadingMethod::Flat, ShadingMethod::Gouraud,
                                                        ShadingMethod::Phong};
-std::optional<ShadingMethod> parseShadingMethod(std::string_view name); // "flat", "gouraud", "phong"
+std::optional<ShadingMethod>
+parseShadingMethod(std::string_view name); // "flat", "gouraud", "phong"
 const char *toString(ShadingMethod method);
 
 enum class LightType : std::uint32_t {
@@ -32,18 +33,21 @@ const char *toString(LightType type);
 
 struct Light {
   LightType type = LightType::Point;
-  std::string name;                          // optional, for messages and the viewer
-  glm::vec3 position{0.0f};                  // point, spot
-  glm::vec3 direction{0.0f, -1.0f, 0.0f};    // unit; the way the light travels (l = −direction)
-  glm::vec3 ambient{0.0f};                   // Ia
-  glm::vec3 diffuse{0.0f};                   // Id
-  glm::vec3 specular{0.0f};                  // Is
-  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};   // a, b, c of 1/(a + b·d + c·d²); a,b,c ≥ 0, sum > 0
-  float cutoffDegrees = 45.0f;               // spot: half-angle of the cone, in [0, 180]
-  float exponent = 0.0f;                     // spot: cos^e falloff inside the cone, ≥ 0
+  std::string name;                        // optional, for messages and the viewer
+  glm::vec3 position{0.0f};                // point, spot
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // unit; the way the light travels (l = −direction)
+  glm::vec3 ambient{0.0f};                 // Ia
+  glm::vec3 diffuse{0.0f};                 // Id
+  glm::vec3 specular{0.0f};                // Is
+  glm::vec3 attenuation{1.0f, 0.0f, 0.0f}; // a, b, c of 1/(a + b·d + c·d²); a,b,c ≥ 0, sum > 0
+  float cutoffDegrees = 45.0f;             // spot: half-angle of the cone, in [0, 180]
+  float exponent = 0.0f;                   // spot: cos^e falloff inside the cone, ≥ 0
 };
 
-enum class SpecularModel : std::uint32_t { Phong = gpu::kSpecularPhong, Blinn = gpu::kSpecularBlinn };
+enum class SpecularModel : std::uint32_t {
+  Phong = gpu::kSpecularPhong,
+  Blinn = gpu::kSpecularBlinn
+};
 
 struct Material {
   std::string name;
@@ -60,15 +64,15 @@ const char *toString(MeshType type);
 // Parameters of a procedural mesh; each type reads only its own fields (primitives.h).
 struct MeshDesc {
   MeshType type = MeshType::Sphere;
-  float radius = 1.0f;                       // sphere, icosphere, cylinder, cone, torus (ring radius)
-  float tube = 0.25f;                        // torus: tube radius
-  float height = 2.0f;                       // cylinder, cone: along y, centred on the origin
-  float size = 1.0f;                         // cube: edge length
-  glm::vec2 planeSize{2.0f, 2.0f};           // plane: extent in x and z
-  glm::uvec2 planeSubdivisions{1u, 1u};      // plane: quads along x and z, ≥ 1
-  std::uint32_t segments = 32;               // around the axis (sphere, cylinder, cone, torus), ≥ 3
-  std::uint32_t rings = 16;                  // sphere: latitude bands ≥ 2; torus: around the tube ≥ 3
-  std::uint32_t subdivisions = 3;            // icosphere: subdivision level, 0..8
+  float radius = 1.0f;                  // sphere, icosphere, cylinder, cone, torus (ring radius)
+  float tube = 0.25f;                   // torus: tube radius
+  float height = 2.0f;                  // cylinder, cone: along y, centred on the origin
+  float size = 1.0f;                    // cube: edge length
+  glm::vec2 planeSize{2.0f, 2.0f};      // plane: extent in x and z
+  glm::uvec2 planeSubdivisions{1u, 1u}; // plane: quads along x and z, ≥ 1
+  std::uint32_t segments = 32;          // around the axis (sphere, cylinder, cone, torus), ≥ 3
+  std::uint32_t rings = 16;       // sphere: latitude bands ≥ 2; torus: around the tube ≥ 3
+  std::uint32_t subdivisions = 3; // icosphere: subdivision level, 0..8
 };
 
 // Scale, then rotation (degrees about x, then y, then z: R = Rz·Ry·Rx), then translation.

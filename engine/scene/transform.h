@@ -6,9 +6,9 @@
 
 namespace sl {
 
-glm::mat4 modelMatrix(const Transform &t);  // T · Rz · Ry · Rx · S
+glm::mat4 modelMatrix(const Transform &t);      // T · Rz · Ry · Rx · S
 glm::mat3 normalMatrix(const glm::mat4 &model); // inverse-transpose of the upper 3×3
-bool flipsWinding(const glm::mat4 &model);  // determinant of the upper 3×3 < 0
+bool flipsWinding(const glm::mat4 &model);      // determinant of the upper 3×3 < 0
 
 glm::mat4 viewMatrix(const Camera &camera); // world -> view, right-handed, looking down −z
 glm::mat4 projectionMatrix(const Camera &camera, float aspect); // view -> Vulkan clip space

@@ -9,10 +9,18 @@ LightCounts countLights(const Scene &scene) {
   LightCounts c;
   for (const Light &l : scene.lights) {
     switch (l.type) {
-    case LightType::Ambient: ++c.ambient; break;
-    case LightType::Directional: ++c.directional; break;
-    case LightType::Point: ++c.point; break;
-    case LightType::Spot: ++c.spot; break;
+    case LightType::Ambient:
+      ++c.ambient;
+      break;
+    case LightType::Directional:
+      ++c.directional;
+      break;
+    case LightType::Point:
+      ++c.point;
+      break;
+    case LightType::Spot:
+      ++c.spot;
+      break;
     }
   }
   return c;
@@ -23,8 +31,9 @@ gpu::GpuLight packLight(const Light &light) {
   g.position = glm::vec4(light.position, 0.0f);
   // cos(cutoff) in .w. A cutoff of 180° must admit every direction, including spotDot = −1 − ε
   // from rounding, so it is stored below −1.
-  const float cosCutoff =
-      light.cutoffDegrees >= 180.0f ? -2.0f : float(std::cos(double(light.cutoffDegrees) * M_PI / 180.0));
+  const float cosCutoff = light.cutoffDegrees >= 180.0f
+                              ? -2.0f
+                              : float(std::cos(double(light.cutoffDegrees) * M_PI / 180.0));
   g.direction = glm::vec4(light.direction, cosCutoff);
   g.ambient = glm::vec4(light.ambient, light.exponent);
   g.diffuse = glm::vec4(light.diffuse, 0.0f);
@@ -51,7 +60,8 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   for (const Light &l : scene.lights) ambient += l.ambient;
   f.ambientSum = glm::vec4(ambient, 0.0f);
   std::uint32_t next = 0;
-  for (LightType type : {LightType::Ambient, LightType::Directional, LightType::Point, LightType::Spot})
+  for (LightType type :
+       {LightType::Ambient, LightType::Directional, LightType::Point, LightType::Spot})
     for (const Light &l : scene.lights)
       if (l.type == type && next < gpu::kMaxLights) f.lights[next++] = packLight(l);
   return f;
@@ -60,7 +70,8 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
 namespace {
 glm::dvec4 d(glm::vec4 v) { return glm::dvec4(v); }
 gpud::GpuLight toDouble(const gpu::GpuLight &l) {
-  return {d(l.position), d(l.direction), d(l.ambient), d(l.diffuse), d(l.specular), d(l.attenuation)};
+  return {d(l.position), d(l.direction), d(l.ambient),
+          d(l.diffuse),  d(l.specular),  d(l.attenuation)};
 }
 } // namespace
 

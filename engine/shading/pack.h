@@ -8,7 +8,8 @@
 
 namespace sl {
 
-// Light counts per type, in the order the light array is sorted (ambient, directional, point, spot).
+// Light counts per type, in the order the light array is sorted (ambient, directional, point,
+// spot).
 struct LightCounts {
   std::uint32_t ambient = 0, directional = 0, point = 0, spot = 0;
   std::uint32_t total() const { return ambient + directional + point + spot; }

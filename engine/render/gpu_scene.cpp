@@ -65,14 +65,7 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
   s.frame = createBuffer(c, sizeof(gpu::GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                          MemoryUse::HostVisible);
 
-  const std::vector<DescriptorBinding> bindings = {
-      {std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
-      {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
-      {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
-      {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
-      {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
-      {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0}};
-  s.descriptorPool = createDescriptorPool(c, bindings, 1);
+  s.descriptorPool = createDescriptorPool(c, descriptorBindings(), 1);
   s.descriptorSet = allocateDescriptorSet(c, s.descriptorPool, r.setLayout);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                         s.frame);

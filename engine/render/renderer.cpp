@@ -15,7 +15,9 @@ constexpr const char *kShaderFiles[] = {"position.vert", "flat.vert",     "flat_
                                         "flat.frag",     "constant.frag", "gouraud.vert",
                                         "gouraud.frag",  "phong.vert",    "phong.frag"};
 
-std::vector<DescriptorBinding> setBindings() {
+} // namespace
+
+std::vector<DescriptorBinding> descriptorBindings() {
   const VkShaderStageFlags all =
       VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
   return {{std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
@@ -29,6 +31,8 @@ std::vector<DescriptorBinding> setBindings() {
           {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
            VK_SHADER_STAGE_VERTEX_BIT}};
 }
+
+namespace {
 
 std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
   return {{std::uint32_t(gpu::kSpecNumAmbient), k.lights.ambient},
@@ -89,7 +93,7 @@ Result<Renderer> createRenderer(const GpuContext &c) {
     }
     r.shaders[file] = createShaderModule(c, *code);
   }
-  r.setLayout = createDescriptorSetLayout(c, setBindings());
+  r.setLayout = createDescriptorSetLayout(c, descriptorBindings());
   r.pipelineLayout = createPipelineLayout(c, r.setLayout, sizeof(gpu::GpuDrawConstants));
   const VkPipelineCacheCreateInfo cacheInfo{.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
   VK_CHECK(vkCreatePipelineCache(c.device, &cacheInfo, nullptr, &r.pipelineCache));

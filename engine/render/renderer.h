@@ -14,6 +14,7 @@
 #include "core/result.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
+#include "gpu/descriptors.h"
 #include "gpu/samplers.h"
 #include "gpu/timestamps.h"
 #include "shading/pack.h"
@@ -61,6 +62,9 @@ struct Renderer {
   TimestampPool timestamps; // pair 0: the whole frame
   StatisticsQuery statistics;
 };
+
+// Set 0: the bindings of shaders/include/shadelab/config.h with the stages that read them.
+std::vector<DescriptorBinding> descriptorBindings();
 
 Result<Renderer> createRenderer(const GpuContext &context);
 void destroyRenderer(Renderer &renderer); // waits for the device first

@@ -7,11 +7,12 @@
 // All positions and directions are in world space unless stated.
 
 struct GpuLight {
-  vec4 position;    // xyz: position (point, spot); w: unused
-  vec4 direction;   // xyz: unit direction the light travels (directional, spot); w: cos(cutoff) (spot)
-  vec4 ambient;     // rgb: Ia; w: spot exponent e (cos^e falloff inside the cone; 0 = none)
-  vec4 diffuse;     // rgb: Id
-  vec4 specular;    // rgb: Is
+  vec4 position; // xyz: position (point, spot); w: unused
+  vec4
+      direction; // xyz: unit direction the light travels (directional, spot); w: cos(cutoff) (spot)
+  vec4 ambient;  // rgb: Ia; w: spot exponent e (cos^e falloff inside the cone; 0 = none)
+  vec4 diffuse;  // rgb: Id
+  vec4 specular; // rgb: Is
   vec4 attenuation; // xyz: a, b, c of f = 1/(a + b·d + c·d²) (point, spot); w: unused
 };
 
@@ -39,11 +40,11 @@ struct GpuDrawConstants {
 // depend on the order of the triangle's vertices (engine/scene/mesh.h, computeFaces).
 struct GpuFace {
   vec4 center; // xyz: the centroid ("centroid" is a GLSL keyword); w: unused
-  vec4 normal;   // xyz: unit face normal (winding-oriented); w: unused
+  vec4 normal; // xyz: unit face normal (winding-oriented); w: unused
 };
 
 struct GpuFrame {
-  mat4 viewProj;   // world -> Vulkan clip space (y down, depth 0..1)
+  mat4 viewProj;     // world -> Vulkan clip space (y down, depth 0..1)
   vec4 eye;          // xyz: camera position
   vec4 ambientSum;   // rgb: Σ Ia over every light (the ambient term is ka·Σ Ia)
   uvec4 lightCounts; // ambient, directional, point, spot (shaders use specialization constants)

@@ -53,7 +53,8 @@ SL_FN real specularPower(real base, real shininess) {
 
 // The specular factor (r·o)^α (Phong) or (n·h)^α (Blinn); 0 where the light is behind the
 // surface (n·l ≤ 0), so no highlight leaks onto the unlit side.
-SL_FN real specularFactor(uint model, real shininess, vec3 n, vec3 l, vec3 o, real ndotl, real ndoto) {
+SL_FN real specularFactor(uint model, real shininess, vec3 n, vec3 l, vec3 o, real ndotl,
+                          real ndoto) {
   real base = model == kSpecularBlinn ? dot(n, safeNormalize(l + o, n))
                                       : real(2) * ndotl * ndoto - dot(l, o);
   return ndotl > real(0) ? specularPower(base, shininess) : real(0);
@@ -72,7 +73,8 @@ SL_FN real attenuationFactor(GpuLight light, real d) {
 SL_FN real spotFactor(GpuLight light, vec3 l) {
   real spotDot = dot(-l, vec3(light.direction));
   real e = light.ambient.w;
-  real falloff = e > real(0) ? (spotDot > real(0) ? pow(min(spotDot, real(1)), e) : real(0)) : real(1);
+  real falloff =
+      e > real(0) ? (spotDot > real(0) ? pow(min(spotDot, real(1)), e) : real(0)) : real(1);
   return spotDot >= light.direction.w ? falloff : real(0);
 }
 
@@ -86,8 +88,8 @@ struct LightSums {
 // `local`, resp. `spot`). Lights behind the surface (n·l ≤ 0) add nothing, so their attenuation
 // and specular terms are skipped: on lavapipe a branch that a whole SIMD group skips costs nothing,
 // and about half of a closed object faces away from each light.
-SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec3 l, vec3 o, real ndoto, real d,
-                         bool local, bool spot) {
+SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec3 l, vec3 o,
+                         real ndoto, real d, bool local, bool spot) {
   real ndotl = dot(n, l);
   if (ndotl > real(0)) {
     real f = local ? attenuationFactor(light, d) : real(1);
@@ -100,8 +102,8 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec
 }
 
 // Point and spot lights share this: `spot` selects the cone test.
-SL_FN LightSums addLocalLight(LightSums s, GpuLight light, GpuMaterial m, vec3 p, vec3 n, vec3 o, real ndoto,
-                              bool spot) {
+SL_FN LightSums addLocalLight(LightSums s, GpuLight light, GpuMaterial m, vec3 p, vec3 n, vec3 o,
+                              real ndoto, bool spot) {
   vec3 toLight = vec3(light.position) - p;
   real d2 = max(dot(toLight, toLight), kMinLightDistance * kMinLightDistance);
   real invD = inversesqrt(d2);
@@ -118,13 +120,16 @@ SL_FN vec3 shadeLights(GpuMaterial m, vec3 p, vec3 n, vec3 eye SL_LIGHTS_PARAMS)
   s.specular = vec3(real(0));
   uint first = SL_NUM_AMBIENT;
   for (uint i = 0u; i < SL_NUM_DIRECTIONAL; ++i)
-    s = addLight(s, SL_LIGHT(first + i), m, n, -vec3(SL_LIGHT(first + i).direction), o, ndoto, real(0), false,
-                 false);
+    s = addLight(s, SL_LIGHT(first + i), m, n, -vec3(SL_LIGHT(first + i).direction), o, ndoto,
+                 real(0), false, false);
   first += SL_NUM_DIRECTIONAL;
-  for (uint i = 0u; i < SL_NUM_POINT; ++i) s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, false);
+  for (uint i = 0u; i < SL_NUM_POINT; ++i)
+    s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, false);
   first += SL_NUM_POINT;
-  for (uint i = 0u; i < SL_NUM_SPOT; ++i) s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, true);
-  return vec3(m.ambient) * SL_AMBIENT_SUM + vec3(m.diffuse) * s.diffuse + vec3(m.specular) * s.specular;
+  for (uint i = 0u; i < SL_NUM_SPOT; ++i)
+    s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, true);
+  return vec3(m.ambient) * SL_AMBIENT_SUM + vec3(m.diffuse) * s.diffuse +
+         vec3(m.specular) * s.specular;
 }
 
 #endif

@@ -98,10 +98,12 @@ int runRender(const RenderOptions &o) {
   const FrameTiming first = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
   if (o.frames > 0) {
     std::vector<double> gpu, cpu;
+    std::optional<PipelineStats> stats;
     for (int i = 0; i < o.frames; ++i) {
       const FrameTiming t = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
       gpu.push_back(t.gpuMs);
       cpu.push_back(t.cpuMs);
+      stats = t.statistics;
     }
     std::printf("device: %s\n", s.context.chosen.name.c_str());
     std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(),
@@ -115,6 +117,13 @@ int runRender(const RenderOptions &o) {
                 *std::max_element(gpu.begin(), gpu.end()), median(cpu),
                 *std::min_element(cpu.begin(), cpu.end()),
                 *std::max_element(cpu.begin(), cpu.end()));
+    if (stats)
+      std::printf("per frame: %llu vertex, %llu fragment, %llu compute invocations; %llu "
+                  "primitives rasterised\n",
+                  (unsigned long long)stats->vertexInvocations,
+                  (unsigned long long)stats->fragmentInvocations,
+                  (unsigned long long)stats->computeInvocations,
+                  (unsigned long long)stats->clippingPrimitives);
   }
   const Result<void> written =
       floatOutput
@@ -142,9 +151,10 @@ Command addRenderCommand(CLI::App &app) {
   cmd->add_option("--size", o->size, "override the output size, WIDTHxHEIGHT");
   cmd->add_flag("--linear", o->linear,
                 "8-bit outputs hold the clamped linear values, not sRGB-encoded");
-  cmd->add_option(
-         "--frames", o->frames,
-         "render N more frames after the first and print GPU (timestamp) and CPU times per frame")
+  cmd->add_option("--frames", o->frames,
+                  "render N more frames after the first and print GPU (timestamp) and CPU times "
+                  "per frame, and "
+                  "shader invocation counts")
       ->check(CLI::Range(0, 100000));
   addDeviceOptions(*cmd, o->device);
   return [o] { return runRender(*o); };

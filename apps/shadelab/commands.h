@@ -18,8 +18,12 @@ struct DeviceOptions {
 };
 void addDeviceOptions(CLI::App &cmd, DeviceOptions &options);
 
-Command addRenderCommand(CLI::App &app);
-Command addInfoCommand(CLI::App &app);
+Command addRenderCommand(CLI::App &app);    // cmd_render.cpp
+Command addInfoCommand(CLI::App &app);      // cmd_info.cpp
+Command addReferenceCommand(CLI::App &app); // cmd_reference.cpp: the exact CPU reference image
+Command addCompareCommand(CLI::App &app);   // cmd_compare.cpp: image metrics and heat-map
+Command addCheckCommand(CLI::App &app);     // cmd_check.cpp: the numerical hard-case checker
+Command addBenchCommand(CLI::App &app);     // cmd_bench.cpp: the accuracy-vs-time benchmark
 
 // Prints "shadelab: error: MESSAGE" and returns the failure exit status.
 int fail(const std::string &message);

@@ -1,4 +1,4 @@
-// shadelab: one executable, one subcommand per job (render, info).
+// shadelab: one executable, one subcommand per job (render, info, reference, compare, check, bench).
 #include <cstdio>
 #include <map>
 
@@ -41,6 +41,10 @@ int main(int argc, char **argv) {
   };
   add(sl::app::addRenderCommand);
   add(sl::app::addInfoCommand);
+  add(sl::app::addReferenceCommand);
+  add(sl::app::addCompareCommand);
+  add(sl::app::addCheckCommand);
+  add(sl::app::addBenchCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

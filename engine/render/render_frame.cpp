@@ -25,7 +25,7 @@ void recordFlatPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const L
                               &s.descriptorSet, 0, nullptr);
       any = true;
     }
-    VkPipeline p = flatComputePipeline(r, lights, d.specular);
+    VkPipeline p = flatComputePipeline(r, lights, d.specular, o.naive);
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bound = p);
     const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
@@ -97,7 +97,7 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
     const PipelineKind kind = kindFor(d, o);
-    VkPipeline p = graphicsPipeline(r, {kind, lights, d.specular, target.color.format});
+    VkPipeline p = graphicsPipeline(r, {kind, lights, d.specular, target.color.format, o.naive});
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
     vkCmdSetFrontFace(cmd,
                       d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);

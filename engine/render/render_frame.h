@@ -17,6 +17,7 @@ struct FrameOptions {
   std::optional<ShadingMethod> shading; // overrides every object's method
   bool constantColor = false;           // draw everything with the Constant (unlit) pipeline
   bool readback = true;                 // copy the colour into the target's readback buffer
+  std::uint32_t naive = 0; // gpu::kNaive* bits: negative controls for the checker's tests
 };
 
 struct FrameTiming {

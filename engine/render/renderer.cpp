@@ -39,13 +39,15 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecNumDirectional), k.lights.directional},
           {std::uint32_t(gpu::kSpecNumPoint), k.lights.point},
           {std::uint32_t(gpu::kSpecNumSpot), k.lights.spot},
-          {std::uint32_t(gpu::kSpecSpecularModel), std::uint32_t(k.specular)}};
+          {std::uint32_t(gpu::kSpecSpecularModel), std::uint32_t(k.specular)},
+          {std::uint32_t(gpu::kSpecNaive), k.naive}};
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
-  return fmt::format("{}{} a{} d{} p{} s{} {}", toString(k.kind), suffix, k.lights.ambient,
+  return fmt::format("{}{} a{} d{} p{} s{} {}{}", toString(k.kind), suffix, k.lights.ambient,
                      k.lights.directional, k.lights.point, k.lights.spot,
-                     k.specular == SpecularModel::Blinn ? "blinn" : "phong");
+                     k.specular == SpecularModel::Blinn ? "blinn" : "phong",
+                     k.naive ? fmt::format(" naive{}", k.naive) : "");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -154,8 +156,9 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
   return p;
 }
 
-VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular) {
-  const PipelineVariantKey key{PipelineKind::Flat, lights, specular, VK_FORMAT_UNDEFINED};
+VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular,
+                               std::uint32_t naive) {
+  const PipelineVariantKey key{PipelineKind::Flat, lights, specular, VK_FORMAT_UNDEFINED, naive};
   if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end())
     return it->second;
   const auto t0 = std::chrono::steady_clock::now();

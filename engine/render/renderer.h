@@ -32,11 +32,12 @@ struct PipelineVariantKey {
   PipelineKind kind;
   LightCounts lights;
   SpecularModel specular;
-  VkFormat colorFormat; // VK_FORMAT_UNDEFINED for the flat compute pass
+  VkFormat colorFormat;    // VK_FORMAT_UNDEFINED for the flat compute pass
+  std::uint32_t naive = 0; // gpu::kNaive* bits: negative-control variants (tests only)
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
-                        k.lights.spot, k.specular, k.colorFormat);
+                        k.lights.spot, k.specular, k.colorFormat, k.naive);
     };
     return t(*this) < t(o);
   }
@@ -71,6 +72,7 @@ void destroyRenderer(Renderer &renderer); // waits for the device first
 
 // The pipeline for a variant, created on first use.
 VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key);
-VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular);
+VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular,
+                               std::uint32_t naive = 0);
 
 } // namespace sl

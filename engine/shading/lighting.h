@@ -16,6 +16,7 @@
 #define SL_NUM_SPOT frame.lightCounts.w
 #define SL_AMBIENT_SUM vec3(frame.ambientSum)
 #define SL_SPECULAR_MODEL(m) uint(m.diffuse.w)
+#define SL_NAIVE 0u // the CPU reference is always the guarded model
 
 namespace sl::shading {
 using namespace sl::gpu;
@@ -44,3 +45,4 @@ using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
 #undef SL_NUM_SPOT
 #undef SL_AMBIENT_SUM
 #undef SL_SPECULAR_MODEL
+#undef SL_NAIVE

@@ -14,6 +14,8 @@ layout(constant_id = kSpecNumPoint) const uint numPoint = 0u;
 layout(constant_id = kSpecNumSpot) const uint numSpot = 0u;
 // The material's specular model: one model's code per pipeline, no per-pixel branch.
 layout(constant_id = kSpecSpecularModel) const uint specularModel = kSpecularPhong;
+// Negative-control variants only (config.h kNaive*); 0 in every normal pipeline.
+layout(constant_id = kSpecNaive) const uint naiveFlags = 0u;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
 layout(set = 0, binding = kBindingObjects, std430) readonly buffer ObjectBlock { GpuObject objects[]; };
@@ -29,6 +31,7 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 #define SL_NUM_SPOT numSpot
 #define SL_AMBIENT_SUM vec3(frame.ambientSum)
 #define SL_SPECULAR_MODEL(m) specularModel
+#define SL_NAIVE naiveFlags
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
 

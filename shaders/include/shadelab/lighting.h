@@ -27,6 +27,7 @@
 //   SL_NUM_DIRECTIONAL, SL_NUM_POINT, SL_NUM_SPOT   light counts per type
 //   SL_SPECULAR_MODEL(m)  kSpecularPhong or kSpecularBlinn for material m (a specialization
 //                      constant in GLSL, so each pipeline holds one model's code)
+//   SL_NAIVE           kNaive* bits (config.h) of the negative-control variants; 0 in C++
 #ifndef SL_FN
 #define SL_FN
 #define real float
@@ -47,6 +48,7 @@ SL_FN vec3 safeNormalize(vec3 v, vec3 fallback) {
 // base^α for the specular term. base ≤ 0 gives 0 (no pow of a negative: NaN); α = 0 gives 1 where
 // base > 0 and 0 elsewhere (no 0^0); base is clamped to 1 so that |n| > 1 cannot overshoot.
 SL_FN real specularPower(real base, real shininess) {
+  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return pow(base, shininess);
   real b = min(base, real(1));
   return b > real(0) ? pow(b, shininess) : real(0);
 }
@@ -57,6 +59,7 @@ SL_FN real specularFactor(uint model, real shininess, vec3 n, vec3 l, vec3 o, re
                           real ndoto) {
   real base = model == kSpecularBlinn ? dot(n, safeNormalize(l + o, n))
                                       : real(2) * ndotl * ndoto - dot(l, o);
+  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return specularPower(base, shininess);
   return ndotl > real(0) ? specularPower(base, shininess) : real(0);
 }
 
@@ -65,6 +68,7 @@ SL_FN real attenuationFactor(GpuLight light, real d) {
   real a = light.attenuation.x;
   real b = light.attenuation.y;
   real c = light.attenuation.z;
+  if ((SL_NAIVE & kNaiveNoDistanceClamp) != 0u) return real(1) / (a + d * (b + d * c));
   return real(1) / max(a + d * (b + d * c), kMinAttenuationDenominator);
 }
 
@@ -91,6 +95,14 @@ struct LightSums {
 SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec3 l, vec3 o,
                          real ndoto, real d, bool local, bool spot) {
   real ndotl = dot(n, l);
+  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) { // the textbook form: specular even where n·l ≤ 0
+    real f = local ? attenuationFactor(light, d) : real(1);
+    if (spot) f *= spotFactor(light, l);
+    s.diffuse += (f * max(ndotl, real(0))) * vec3(light.diffuse);
+    s.specular += (f * specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto)) *
+                  vec3(light.specular);
+    return s;
+  }
   if (ndotl > real(0)) {
     real f = local ? attenuationFactor(light, d) : real(1);
     if (spot) f *= spotFactor(light, l);
@@ -105,7 +117,8 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec
 SL_FN LightSums addLocalLight(LightSums s, GpuLight light, GpuMaterial m, vec3 p, vec3 n, vec3 o,
                               real ndoto, bool spot) {
   vec3 toLight = vec3(light.position) - p;
-  real d2 = max(dot(toLight, toLight), kMinLightDistance * kMinLightDistance);
+  real d2 = dot(toLight, toLight);
+  if ((SL_NAIVE & kNaiveNoDistanceClamp) == 0u) d2 = max(d2, kMinLightDistance * kMinLightDistance);
   real invD = inversesqrt(d2);
   return addLight(s, light, m, n, toLight * invD, o, ndoto, d2 * invD, true, spot);
 }

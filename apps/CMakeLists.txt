@@ -6,5 +6,6 @@ add_executable(shadelab
   shadelab/cmd_compare.cpp
   shadelab/cmd_check.cpp
   shadelab/cmd_bench.cpp)
-target_link_libraries(shadelab PRIVATE shadelab_render shadelab_reference CLI11::CLI11)
+target_link_libraries(shadelab PRIVATE shadelab_render shadelab_reference shadelab_bench shadelab_check CLI11::CLI11
+                                       nlohmann_json::nlohmann_json)
 target_include_directories(shadelab PRIVATE ${PROJECT_SOURCE_DIR})

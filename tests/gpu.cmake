@@ -9,3 +9,22 @@ target_compile_definitions(test_layout PRIVATE SHADELAB_GLSLANG="${GLSLANG_VALID
 shadelab_test(test_cli LIBS shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_cli shadelab)
+
+shadelab_test(test_bench LIBS shadelab_render shadelab_reference nlohmann_json::nlohmann_json
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_bench.cpp)
+target_compile_definitions(test_bench PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_bench shadelab)
+
+if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/test_compare_cli.cpp)
+  shadelab_test(test_compare_cli LIBS shadelab_image nlohmann_json::nlohmann_json
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_compare_cli.cpp)
+  target_compile_definitions(test_compare_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+  add_dependencies(test_compare_cli shadelab)
+endif()
+
+# The numerical hard-case suite (docs/robustness.md): tests/hard/*.json through the checker,
+# negative controls, the detector self-test, load-time errors and randomised scenes.
+shadelab_test(test_hard_cases LIBS shadelab_check
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_hard_cases.cpp)
+add_dependencies(test_hard_cases shadelab_shaders shadelab)
+target_compile_definitions(test_hard_cases PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")

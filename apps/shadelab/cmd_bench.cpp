@@ -1,11 +1,55 @@
-// shadelab bench: being written (see the open issue); registered so the CLI layout is fixed.
+// shadelab bench: accuracy against the exact reference and GPU time, per pipeline, across
+// tessellation, resolution and light count (engine/bench/bench.h; docs/benchmarks.md).
+#include <cstdio>
+
 #include "apps/shadelab/commands.h"
+#include "bench/bench.h"
 
 namespace sl::app {
 
+namespace {
+
+struct BenchCliOptions {
+  std::vector<std::string> scenes;
+  std::string out = "bench-out";
+  bool quick = false;
+  int frames = 20;
+  DeviceOptions device;
+};
+
+int runBenchCommand(const BenchCliOptions &o) {
+  BenchOptions options;
+  for (const std::string &s : o.scenes) options.scenes.emplace_back(s);
+  options.outDir = o.out;
+  options.quick = o.quick;
+  options.frames = o.frames;
+  options.device = o.device.device;
+  options.validation = o.device.validation;
+  Result<BenchReport> report = runBench(options);
+  if (!report) return fail(report.error().message);
+  std::printf("bench: %zu configurations on %s in %.0f s; results in %s (report.md, results.json, "
+              "results.csv, plots)\n",
+              report->rows.size(), report->device.c_str(), report->seconds, o.out.c_str());
+  return 0;
+}
+
+} // namespace
+
 Command addBenchCommand(CLI::App &app) {
-  app.add_subcommand("bench", "(in progress)");
-  return [] { return fail("'bench' is in progress in this build"); };
+  auto o = std::make_shared<BenchCliOptions>();
+  CLI::App *cmd = app.add_subcommand(
+      "bench", "measure each pipeline's error against the exact reference and its GPU time, across "
+               "tessellation, resolution and light count");
+  cmd->add_option("scenes", o->scenes,
+                  "scene files (default: data/scenes/bench_sphere.json and data/scenes/default.json)");
+  cmd->add_option("--out", o->out, "output folder (created): report.md, results.json, results.csv, *.png")
+      ->capture_default_str();
+  cmd->add_flag("--quick", o->quick, "3 tessellations, 320x240, 1 and 8 lights, 5 frames: under a minute (CI)");
+  cmd->add_option("--frames", o->frames, "timed frames per configuration, after warm-up")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  addDeviceOptions(*cmd, o->device);
+  return [o] { return runBenchCommand(*o); };
 }
 
 } // namespace sl::app

@@ -1,11 +1,192 @@
-// shadelab compare: being written (see the open issue); registered so the CLI layout is fixed.
+// shadelab compare A B: image metrics (engine/image/metrics.h) and an optional error heat-map.
+// The metrics are information, not a verdict: exit 0 whenever the images were compared, 1 for an
+// error (a missing or unreadable file, different sizes, a bad option), and 3 only when the caller
+// asked for a gate with --max-error and the images fail it.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include "apps/shadelab/commands.h"
+#include "image/image_io.h"
+#include "image/metrics.h"
 
 namespace sl::app {
 
+namespace {
+
+constexpr int kExitMaxErrorExceeded = 3;
+
+struct CompareOptions {
+  std::string a, b;
+  std::string mask = "all";
+  std::string heatmap;
+  double heatmapMax = 0;
+  double peak = 1.0;
+  double maxError = 0;
+  bool json = false;
+  bool linear = false;
+  CLI::Option *maxErrorOption = nullptr; // given or not: a gate only when asked for
+  CLI::Option *heatmapMaxOption = nullptr;
+};
+
+// CLI11's PositiveNumber prints its range as a 300-digit number and lets "nan" through.
+CLI::Validator finiteNumber(bool allowZero) {
+  return CLI::Validator(
+      [allowZero](std::string &text) -> std::string {
+        char *end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0 || (v == 0 && !allowZero))
+          return fmt::format("expected a {} number, got '{}'",
+                             allowZero ? "non-negative" : "positive", text);
+        return "";
+      },
+      allowZero ? ">=0" : ">0");
+}
+
+CompareMask parseMask(const std::string &name) {
+  if (name == "both") return CompareMask::BothCovered;
+  if (name == "a") return CompareMask::ACovered;
+  if (name == "b") return CompareMask::BCovered;
+  return CompareMask::All; // CLI11 has already rejected anything else
+}
+
+// OpenImageIO's messages can span lines; the CLI promises one.
+std::string oneLine(std::string message) {
+  for (char &c : message)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!message.empty() && message.back() == ' ') message.pop_back();
+  return message;
+}
+
+Result<ImageF> readInput(const std::string &path, bool linear) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return Error{fmt::format("{}: no such file", path)};
+  if (std::filesystem::is_directory(path, ec)) return Error{fmt::format("{}: is a folder", path)};
+  Result<ImageF> image = readImage(path, linear);
+  if (!image) return Error{oneLine(image.error().message)};
+  return image;
+}
+
+void printText(const CompareOptions &o, const ImageF &a, const ImageMetrics &m) {
+  std::printf("compared: %zu pixels (%ux%u, mask %s)\n", m.compared, a.width, a.height,
+              o.mask.c_str());
+  std::printf("rmse: %.6g\n", m.rmse);
+  if (std::isinf(m.psnr))
+    std::printf("psnr: inf dB (peak %g)\n", o.peak);
+  else
+    std::printf("psnr: %.4f dB (peak %g)\n", m.psnr, o.peak);
+  std::printf("max: %.6g at (%u, %u)\n", m.maxAbs, m.worstX, m.worstY);
+  std::printf("p99: %.6g\n", m.p99);
+  std::printf("coverage mismatch: %zu pixels (whole image)\n", m.coverageMismatch);
+  std::printf("non-finite: %zu pixels\n", m.nonFinite);
+}
+
+void printJson(const CompareOptions &o, const ImageF &a, const ImageMetrics &m, bool gate,
+               bool passed) {
+  nlohmann::ordered_json j;
+  j["a"] = o.a;
+  j["b"] = o.b;
+  j["width"] = a.width;
+  j["height"] = a.height;
+  j["mask"] = o.mask;
+  j["peak"] = o.peak;
+  j["compared"] = m.compared;
+  j["rmse"] = m.rmse;
+  // JSON has no infinity: null stands for +inf (no error).
+  j["psnr"] = std::isinf(m.psnr) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(m.psnr);
+  j["maxAbs"] = m.maxAbs;
+  j["worstX"] = m.worstX;
+  j["worstY"] = m.worstY;
+  j["p99"] = m.p99;
+  j["coverageMismatch"] = m.coverageMismatch;
+  j["nonFinite"] = m.nonFinite;
+  if (gate) {
+    j["maxError"] = o.maxError;
+    j["withinMaxError"] = passed;
+  }
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+int runCompare(const CompareOptions &o) {
+  if (!o.heatmap.empty())
+    if (Result<void> ok = checkOutputPath(o.heatmap); !ok) return fail(ok.error().message);
+  Result<ImageF> a = readInput(o.a, o.linear);
+  if (!a) return fail(a.error().message);
+  Result<ImageF> b = readInput(o.b, o.linear);
+  if (!b) return fail(b.error().message);
+  Result<ImageMetrics> metrics = compareImages(*a, *b, parseMask(o.mask), o.peak);
+  if (!metrics) return fail(fmt::format("{} vs {}: {}", o.a, o.b, metrics.error().message));
+  const ImageMetrics &m = *metrics;
+
+  const bool gate = o.maxErrorOption->count() > 0;
+  // A NaN or Inf pixel has no error to compare against the limit, and a gate that passed it would
+  // let a broken render through.
+  const bool passed = !gate || (m.maxAbs <= o.maxError && m.nonFinite == 0);
+  if (o.json)
+    printJson(o, *a, m, gate, passed);
+  else
+    printText(o, *a, m);
+
+  if (!o.heatmap.empty()) {
+    const double scale = o.heatmapMaxOption->count() ? o.heatmapMax : gate ? o.maxError : m.maxAbs;
+    if (Result<void> ok = writeImage(o.heatmap, errorHeatmap(*a, *b, scale)); !ok)
+      return fail(ok.error().message);
+  }
+  if (!passed) {
+    const std::string why =
+        m.nonFinite ? fmt::format("{} NaN/Inf pixels", m.nonFinite)
+                    : fmt::format("max error {:.6g} > --max-error {:.6g}", m.maxAbs, o.maxError);
+    std::fprintf(stderr, "shadelab: compare: %s\n", why.c_str());
+    return kExitMaxErrorExceeded;
+  }
+  return 0;
+}
+
+} // namespace
+
 Command addCompareCommand(CLI::App &app) {
-  app.add_subcommand("compare", "(in progress)");
-  return [] { return fail("'compare' is in progress in this build"); };
+  auto o = std::make_shared<CompareOptions>();
+  CLI::App *cmd = app.add_subcommand(
+      "compare",
+      "compare two images of the same size: RMSE, PSNR, max and 99th-percentile per-pixel error "
+      "(the largest of |R|, |G|, |B| differences), coverage mismatches (alpha > 0.5 in exactly "
+      "one) and NaN/Inf pixels. .exr/.hdr/.pfm are read as stored: linear float with alpha = "
+      "coverage; 8-bit files (.png, .jpg, ...) are decoded from sRGB to linear, alpha 1 where they "
+      "have none. Exit status: 0 compared, 1 error, 3 --max-error exceeded");
+  cmd->add_option("a", o->a, "first image (e.g. the render)")->required();
+  cmd->add_option("b", o->b, "second image (e.g. the reference)")->required();
+  cmd->add_option("--mask", o->mask,
+                  "pixels measured: all; both (covered in both: shading error inside the "
+                  "silhouette); a or b (covered in that image). Coverage mismatches are counted "
+                  "over the whole image regardless")
+      ->check(CLI::IsMember({"all", "both", "a", "b"}))
+      ->capture_default_str();
+  cmd->add_option(
+      "--heatmap", o->heatmap,
+      "write an error heat-map (any format writeImage knows, e.g. .png): black at 0, "
+      "blue, green, yellow, red at full scale; magenta coverage mismatch; white NaN/Inf");
+  o->heatmapMaxOption =
+      cmd->add_option("--heatmap-max", o->heatmapMax,
+                      "error shown red in the heat-map; default --max-error if given, else the "
+                      "measured max")
+          ->check(finiteNumber(true));
+  cmd->add_option("--peak", o->peak, "signal peak for PSNR = 20 log10(peak / rmse)")
+      ->check(finiteNumber(false))
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json,
+                "print one JSON object instead of lines (psnr is null when the images are equal)");
+  cmd->add_flag("--linear", o->linear, "8-bit files hold linear values: do not decode sRGB");
+  o->maxErrorOption = cmd->add_option("--max-error", o->maxError,
+                                      "gate for scripts: exit 3 when the max per-pixel error in "
+                                      "the mask exceeds E or any pixel in it is NaN/Inf")
+                          ->check(finiteNumber(true));
+  return [o] { return runCompare(*o); };
 }
 
 } // namespace sl::app

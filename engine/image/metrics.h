@@ -25,26 +25,26 @@ enum class CompareMask {
 // RGB differences. With no finite pixel in the mask (an empty mask included) rmse, maxAbs and p99
 // are 0 and psnr is +inf; check `compared` and `nonFinite`.
 struct ImageMetrics {
-  std::size_t compared = 0;         // pixels in the mask
-  double rmse = 0;                  // sqrt(mean over compared pixels and RGB channels of d²)
-  double psnr = 0;                  // 20·log10(peak / rmse); +inf when rmse = 0
-  double maxAbs = 0;                // max per-pixel error
-  double p99 = 0;                   // 99th percentile of per-pixel error (nearest rank)
+  std::size_t compared = 0;             // pixels in the mask
+  double rmse = 0;                      // sqrt(mean over compared pixels and RGB channels of d²)
+  double psnr = 0;                      // 20·log10(peak / rmse); +inf when rmse = 0
+  double maxAbs = 0;                    // max per-pixel error
+  double p99 = 0;                       // 99th percentile of per-pixel error (nearest rank)
   std::uint32_t worstX = 0, worstY = 0; // the first pixel (row-major) whose error is maxAbs
-  std::size_t coverageMismatch = 0; // pixels covered in exactly one image (whole image)
-  std::size_t nonFinite = 0;        // pixels with NaN or Inf in either image (in the mask)
+  std::size_t coverageMismatch = 0;     // pixels covered in exactly one image (whole image)
+  std::size_t nonFinite = 0;            // pixels with NaN or Inf in either image (in the mask)
 };
 
 // Fails when the sizes differ or `peak` is not a positive finite number. `peak` is the signal peak
 // for PSNR (1 for [0,1] images).
-Result<ImageMetrics> compareImages(const ImageF &a, const ImageF &b, CompareMask mask = CompareMask::All,
-                                   double peak = 1.0);
+Result<ImageMetrics> compareImages(const ImageF &a, const ImageF &b,
+                                   CompareMask mask = CompareMask::All, double peak = 1.0);
 
 // A heat-map of the per-pixel error: black = 0, through blue, green, yellow to red at `maxError`
 // (and above); coverage mismatches magenta; pixels with NaN or Inf white (before either). The ramp
 // is piecewise linear through black, blue, green, yellow and red at error/maxError = 0, ¼, ½, ¾, 1;
-// maxError <= 0 makes every non-zero error red. Opaque, for writing as PNG. The images must have the
-// same size (compareImages checks it); otherwise the result is empty (0×0).
+// maxError <= 0 makes every non-zero error red. Opaque, for writing as PNG. The images must have
+// the same size (compareImages checks it); otherwise the result is empty (0×0).
 ImageF errorHeatmap(const ImageF &a, const ImageF &b, double maxError);
 
 // Nearest-rank percentile: the value at 1-based rank ceil(percent/100 · n) of `values` in ascending

@@ -1,0 +1,412 @@
+#include "check/checker.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "gpu/offscreen_target.h"
+#include "reference/raster_reference.h"
+#include "render/gpu_scene.h"
+#include "render/render_frame.h"
+#include "scene/primitives.h"
+#include "scene/transform.h"
+#include "shading/lighting.h"
+
+namespace sl {
+
+namespace {
+
+// The shader's clamps (lighting.h), read from the very header the shaders include.
+const double kMinDistance = double(shading::kMinLightDistance);
+const double kMinDenominator = double(shading::kMinAttenuationDenominator);
+
+// Slack of the bound for float rounding (sums, interpolation, inversesqrt) and for pow, whose
+// Vulkan precision is about 3.3e-7·α relative (so pow(1, α) may exceed 1 for a huge α).
+constexpr double kBoundRelativeSlack = 1e-4;
+constexpr double kBoundAbsoluteSlack = 1e-6;
+constexpr double kPowSlackPerShininess = 4e-7;
+
+// Rasterisers place a pixel's sample differently by sub-pixel amounts (vertex snapping to 1/256
+// pixel, barycentric rounding: about 0.0035 pixel measured between lavapipe and the reference), so
+// a pixel may differ by that shift times the local slope of the image. The comparison allows
+// this fraction of a pixel times the largest difference to a neighbour in the reference.
+constexpr float kShiftAllowancePixels = 1.0f / 64.0f;
+
+// max over r, g, b of |gpu − ref| / max(1, |ref|), after allowing `slope` × the shift allowance.
+float pixelError(const glm::vec3 &gpu, const glm::vec3 &ref, const glm::vec3 &slope = glm::vec3(0)) {
+  float e = 0.0f;
+  for (int c = 0; c < 3; ++c) {
+    if (isNonFinite(gpu[c]) || isNonFinite(ref[c])) return std::numeric_limits<float>::infinity();
+    const float d = std::max(0.0f, std::abs(gpu[c] - ref[c]) - kShiftAllowancePixels * slope[c]);
+    e = std::max(e, d / std::max(1.0f, std::abs(ref[c])));
+  }
+  return e;
+}
+
+// Per channel, the largest |ref(neighbour) − ref(x, y)| over the covered 8-neighbours.
+glm::vec3 localSlope(const ImageF &ref, int x, int y) {
+  glm::vec3 slope(0.0f);
+  const glm::vec3 centre(ref.at(x, y));
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= int(ref.width) || yy >= int(ref.height)) continue;
+      if (!isCovered(ref.at(xx, yy))) continue;
+      slope = glm::max(slope, glm::abs(glm::vec3(ref.at(xx, yy)) - centre));
+    }
+  return slope;
+}
+
+struct Box {
+  glm::dvec3 lo{std::numeric_limits<double>::max()};
+  glm::dvec3 hi{-std::numeric_limits<double>::max()};
+};
+
+// The object's world bounding box, padded for the float rounding of positions on the GPU.
+Box worldBox(const Object &object, const Mesh &mesh) {
+  const glm::dmat4 model(modelMatrix(object.transform));
+  Box b;
+  for (const Vertex &v : mesh.vertices) {
+    const glm::dvec3 p = glm::dvec3(model * glm::dvec4(glm::dvec3(v.position), 1.0));
+    b.lo = glm::min(b.lo, p);
+    b.hi = glm::max(b.hi, p);
+  }
+  const glm::dvec3 pad = 1e-5 * (b.hi - b.lo) + 1e-5 * glm::max(glm::abs(b.lo), glm::abs(b.hi));
+  b.lo -= pad;
+  b.hi += pad;
+  return b;
+}
+
+double distanceToBox(const glm::dvec3 &p, const Box &b) {
+  const glm::dvec3 d = glm::max(glm::max(b.lo - p, p - b.hi), glm::dvec3(0.0));
+  return glm::length(d);
+}
+
+double maxAttenuation(const Light &light, double distance) {
+  const double d = std::max(distance, kMinDistance);
+  const glm::dvec3 a(light.attenuation);
+  return 1.0 / std::max(a.x + d * (a.y + d * a.z), kMinDenominator);
+}
+
+// Pixels to leave out of the comparison: within one pixel of a coverage change in either image,
+// and the case's optional step and light masks.
+std::vector<bool> comparisonMask(const Scene &scene, const ImageF &gpu, const ImageF &ref,
+                                 const CheckOptions &o) {
+  const int w = int(ref.width), h = int(ref.height);
+  std::vector<bool> masked(ref.pixels.size(), false);
+  auto idx = [w](int x, int y) { return std::size_t(y) * w + x; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const glm::vec4 &r = ref.at(x, y);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+          if (!isCovered(ref.at(xx, yy)) || !isCovered(gpu.at(xx, yy))) masked[idx(x, y)] = true;
+          if (o.stepMask > 0.0f && isCovered(r) && isCovered(ref.at(xx, yy)) &&
+              pixelError(glm::vec3(ref.at(xx, yy)), glm::vec3(r)) > o.stepMask &&
+              pixelError(glm::vec3(r), glm::vec3(ref.at(xx, yy))) > o.stepMask)
+            masked[idx(x, y)] = true;
+        }
+    }
+  if (o.lightMask > 0.0f) {
+    const glm::mat4 viewProj =
+        projectionMatrix(scene.camera, float(w) / float(h)) * viewMatrix(scene.camera);
+    for (const Light &l : scene.lights) {
+      if (l.type != LightType::Point && l.type != LightType::Spot) continue;
+      const glm::vec4 clip = viewProj * glm::vec4(l.position, 1.0f);
+      if (!(clip.w > 0.0f)) continue;
+      const float px = (clip.x / clip.w * 0.5f + 0.5f) * float(w);
+      const float py = (clip.y / clip.w * 0.5f + 0.5f) * float(h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (std::hypot(x + 0.5f - px, y + 0.5f - py) <= o.lightMask) masked[idx(x, y)] = true;
+    }
+  }
+  return masked;
+}
+
+void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &ref,
+                          const CheckOptions &o, MethodCheck &m) {
+  m.compared = true;
+  const std::vector<bool> masked = comparisonMask(scene, gpu, ref, o);
+  std::vector<float> errors;
+  errors.reserve(ref.pixels.size());
+  for (std::uint32_t y = 0; y < ref.height; ++y)
+    for (std::uint32_t x = 0; x < ref.width; ++x) {
+      const std::size_t i = std::size_t(y) * ref.width + x;
+      const bool g = isCovered(gpu.pixels[i]), r = isCovered(ref.pixels[i]);
+      if (g != r) ++m.coverageDiff;
+      if (!g || !r) continue;
+      if (masked[i]) {
+        ++m.maskedPixels;
+        continue;
+      }
+      const float e = pixelError(glm::vec3(gpu.pixels[i]), glm::vec3(ref.pixels[i]),
+                                 localSlope(ref, int(x), int(y)));
+      m.rawMaxError =
+          std::max(m.rawMaxError, pixelError(glm::vec3(gpu.pixels[i]), glm::vec3(ref.pixels[i])));
+      errors.push_back(e);
+      if (!(e <= o.tolerance)) ++m.aboveTolerance;
+      if (!m.worst || e > m.worst->error)
+        m.worst = PixelSample{{x, y}, glm::vec3(gpu.pixels[i]), glm::vec3(ref.pixels[i]), e};
+    }
+  m.comparedPixels = errors.size();
+  if (errors.empty()) return;
+  m.maxError = m.worst->error;
+  const std::size_t k = std::size_t(std::floor(0.999 * double(errors.size() - 1)));
+  std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(k), errors.end());
+  m.p999Error = errors[k];
+}
+
+MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &gpu,
+                       const ImageF *ref, const glm::vec3 &bound, const CheckOptions &o) {
+  MethodCheck m;
+  m.method = method;
+  m.bound = bound;
+  m.scan = scanImage(gpu);
+  std::optional<PixelSample> largest;
+  for (std::uint32_t y = 0; y < gpu.height; ++y)
+    for (std::uint32_t x = 0; x < gpu.width; ++x) {
+      const glm::vec4 &p = gpu.at(x, y);
+      if (!isCovered(p)) continue;
+      bool over = false, exact = true;
+      for (int c = 0; c < 3; ++c) {
+        if (isNonFinite(p[c])) continue;
+        over = over || p[c] > bound[c];
+        if (o.exactValue) exact = exact && p[c] == *o.exactValue;
+        if (!largest || p[c] > largest->error)
+          largest = PixelSample{{x, y}, glm::vec3(p), glm::vec3(0.0f), p[c]};
+      }
+      m.aboveBound += over;
+      m.notExact += !exact;
+    }
+  if (largest) m.maxValue = largest->error;
+  if (ref) compareWithReference(scene, gpu, *ref, o, m);
+  if (m.scan.firstNonFinite) {
+    const glm::uvec2 q = *m.scan.firstNonFinite;
+    m.worst = PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
+                          ref ? glm::vec3(ref->at(q.x, q.y)) : glm::vec3(0.0f),
+                          std::numeric_limits<float>::infinity()};
+  } else if (!m.worst && largest) {
+    m.worst = largest;
+    m.worst->error = 0.0f;
+  }
+
+  if (m.scan.nan || m.scan.inf)
+    m.failures.push_back(fmt::format("{} NaN and {} Inf channels", m.scan.nan, m.scan.inf));
+  if (m.scan.negative) m.failures.push_back(fmt::format("{} negative channels", m.scan.negative));
+  if (isNonFinite(bound.r) || isNonFinite(bound.g) || isNonFinite(bound.b))
+    m.failures.push_back("the analytic bound overflows a float (intensity × attenuation)");
+  if (m.aboveBound)
+    m.failures.push_back(fmt::format("{} pixels above the bound", m.aboveBound));
+  if (m.notExact)
+    m.failures.push_back(fmt::format("{} pixels differ from the exact value {}", m.notExact,
+                                     o.exactValue.value_or(0.0f)));
+  if (m.compared) {
+    const auto allowed = std::size_t(o.allowedMismatchFraction * double(m.comparedPixels));
+    if (m.aboveTolerance > allowed)
+      m.failures.push_back(fmt::format("{} pixels above tolerance (allowed {})", m.aboveTolerance,
+                                       allowed));
+    const std::size_t covered =
+        std::count_if(ref->pixels.begin(), ref->pixels.end(), [](auto p) { return isCovered(p); });
+    const std::size_t allowedCoverage =
+        std::max<std::size_t>(8, std::size_t(o.allowedCoverageFraction * double(covered)));
+    if (m.coverageDiff > allowedCoverage)
+      m.failures.push_back(fmt::format("coverage differs at {} pixels (allowed {})",
+                                       m.coverageDiff, allowedCoverage));
+  }
+  return m;
+}
+
+std::string formatVec(const glm::vec3 &v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.r, v.g, v.b); }
+
+} // namespace
+
+bool CheckResult::passed() const {
+  return std::all_of(methods.begin(), methods.end(),
+                     [](const MethodCheck &m) { return m.passed(); });
+}
+
+FloatScan scanImage(const ImageF &image) {
+  FloatScan s;
+  for (std::uint32_t y = 0; y < image.height; ++y)
+    for (std::uint32_t x = 0; x < image.width; ++x) {
+      const glm::vec4 &p = image.at(x, y);
+      const bool covered = isCovered(p);
+      s.covered += covered;
+      for (int c = 0; c < 4; ++c) {
+        if (isNonFinite(p[c])) {
+          (isNaNBits(p[c]) ? s.nan : s.inf)++;
+          if (!s.firstNonFinite) s.firstNonFinite = glm::uvec2(x, y);
+        } else if (covered && p[c] < 0.0f) {
+          ++s.negative;
+        }
+      }
+    }
+  return s;
+}
+
+glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes) {
+  glm::dvec3 bound(0.0);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object &object = scene.objects[i];
+    const Material &m = scene.materials.at(object.material);
+    const Box box = worldBox(object, meshes ? (*meshes)[i] : buildMesh(object.mesh));
+    const double powSlack = 1.0 + kPowSlackPerShininess * double(m.shininess);
+    glm::dvec3 sum(0.0);
+    for (const Light &l : scene.lights) {
+      sum += glm::dvec3(m.ambient) * glm::dvec3(l.ambient);
+      if (l.type == LightType::Ambient) continue;
+      const double f = l.type == LightType::Directional
+                           ? 1.0
+                           : maxAttenuation(l, distanceToBox(glm::dvec3(l.position), box));
+      sum += (glm::dvec3(m.diffuse) * glm::dvec3(l.diffuse) +
+              glm::dvec3(m.specular) * glm::dvec3(l.specular) * powSlack) *
+             f;
+    }
+    bound = glm::max(bound, sum);
+  }
+  glm::vec3 out;
+  for (int c = 0; c < 3; ++c) {
+    const double b = bound[c] * (1.0 + kBoundRelativeSlack) + kBoundAbsoluteSlack;
+    out[c] = b > double(FLT_MAX) ? std::numeric_limits<float>::infinity() : float(b);
+  }
+  return out;
+}
+
+Scene withSentinelBackground(const Scene &scene) {
+  Scene s = scene;
+  s.output.background = glm::vec3(kBackgroundSentinel);
+  return s;
+}
+
+CheckResult checkScene(Renderer &renderer, const Scene &original, const CheckOptions &o) {
+  const Scene scene = withSentinelBackground(original);
+  const GpuContext &context = *renderer.context;
+  const glm::vec3 bound = analyticBound(scene, o.meshes);
+  const bool compare = o.compare && !o.meshes;
+  GpuScene gpuScene = uploadScene(renderer, scene, o.meshes);
+  OffscreenTarget target = createOffscreenTarget(
+      context, {scene.output.width, scene.output.height}, ColorFormat::Float32);
+  CheckResult result;
+  for (ShadingMethod method : o.methods) {
+    renderFrame(renderer, gpuScene, scene, target, {.shading = method, .naive = o.naive});
+    ImageF gpu = readbackImage(target);
+    ImageF ref;
+    if (compare) ref = renderRasterReference(scene, {.shading = method});
+    MethodCheck m = checkImage(scene, method, gpu, compare ? &ref : nullptr, bound, o);
+    if (o.keepImages) {
+      m.gpu = std::move(gpu);
+      m.reference = std::move(ref);
+    }
+    result.methods.push_back(std::move(m));
+  }
+  destroyOffscreenTarget(context, target);
+  destroyGpuScene(renderer, gpuScene);
+  return result;
+}
+
+std::string describe(const MethodCheck &m, const CheckOptions &o) {
+  std::string line = fmt::format("{:<7} {} nan {} inf {} neg {} over-bound {} (max {:.6g})",
+                                 toString(m.method), m.passed() ? "PASS" : "FAIL", m.scan.nan,
+                                 m.scan.inf, m.scan.negative, m.aboveBound, m.maxValue);
+  if (o.exactValue) line += fmt::format(" not-exact {}", m.notExact);
+  if (m.compared)
+    line += fmt::format("; max err {:.3g} (raw {:.3g}) p99.9 {:.3g}, {} of {} above {:g} ({} "
+                        "masked, coverage diff {})",
+                        m.maxError, m.rawMaxError, m.p999Error, m.aboveTolerance, m.comparedPixels,
+                        o.tolerance, m.maskedPixels, m.coverageDiff);
+  else
+    line += "; not compared";
+  if (m.worst)
+    line += fmt::format("; worst ({},{}) gpu {}", m.worst->pixel.x, m.worst->pixel.y,
+                        formatVec(m.worst->gpu)) +
+            (m.compared ? " ref " + formatVec(m.worst->reference) : "");
+  for (std::size_t i = 0; i < m.failures.size(); ++i)
+    line += (i == 0 ? " -- " : "; ") + m.failures[i];
+  return line;
+}
+
+// ---- the hard-case table -------------------------------------------------------------------------
+// One entry per file in tests/hard/ (docs/robustness.md lists what each probes and why these
+// tolerances). The default tolerance, 2e-3, is what tests/test_gpu_render.cpp uses: GPU and CPU
+// run the same float formulas, and differ by FMA contraction, pow/inversesqrt approximations
+// and barycentric rounding.
+
+namespace {
+
+CheckOptions caseOptions(float tolerance) {
+  CheckOptions o;
+  o.tolerance = tolerance;
+  return o;
+}
+
+std::vector<HardCase> makeHardCases() {
+  std::vector<HardCase> cases;
+  auto add = [&](std::string file, std::string probes, CheckOptions o, std::uint32_t catches = 0) {
+    cases.push_back({std::move(file), std::move(probes), std::move(o), catches});
+  };
+  add("negative_pow_base.json", "pow of a negative base: r·o < 0 on half of each plane", caseOptions(2e-3f),
+      gpu::kNaiveUnguardedPow);
+  {
+    CheckOptions o = caseOptions(2e-3f);
+    o.stepMask = 0.25f; // α ≤ 1e-4: the specular term jumps by ks·Is = 1 at r·o = 0
+    // α = 1e4: pow's allowed relative error is ~3.3e-7·α = 3.3e-3 at the highlight's centre.
+    o.tolerance = 4e-3f;
+    add("shininess_extremes.json", "α = 0, 1e-4 and 1e4", o);
+  }
+  {
+    CheckOptions o = caseOptions(0.0f);
+    o.exactValue = 0.0f;
+    add("light_behind.json", "light behind: ks = 1, kd = ka = 0, every visible pixel exactly 0", o,
+        gpu::kNaiveUnguardedPow);
+  }
+  add("zero_normals.json", "cone apex and sheet (the test swaps in zero-normal meshes)", caseOptions(2e-3f));
+  add("renormalisation.json", "8-segment sphere, α = 64: the interpolated normal renormalised",
+      caseOptions(2e-3f), gpu::kNaiveNoRenormalize);
+  {
+    CheckOptions o = caseOptions(2e-3f);
+    o.allowedMismatchFraction = 0.01;
+    o.allowedCoverageFraction = 0.05;
+    add("slivers.json", "sliver and zero-area triangles, a 1e6 normal-matrix scale", o);
+  }
+  {
+    CheckOptions o = caseOptions(2e-3f);
+    o.lightMask = 2.5f;
+    add("light_on_surface.json", "a = b = 0, c = 1, lights on and 1e-6 above the surface", o,
+        gpu::kNaiveNoDistanceClamp);
+  }
+  add("tiny_scale.json", "scene scale 1e-4", caseOptions(2e-3f));
+  add("huge_scale.json", "scene scale 1e4", caseOptions(2e-3f));
+  {
+    CheckOptions o = caseOptions(2e-3f);
+    o.stepMask = 0.25f; // the cone's hard edge
+    add("spot_sweep.json", "spot cone between a floor and a ceiling (the test sweeps the cutoff)",
+        o);
+  }
+  add("hdr.json", "Id = Is = 1e4", caseOptions(2e-3f));
+  add("nonuniform_scale.json", "sphere scaled (4, 1, 0.25): inverse-transpose normals",
+      caseOptions(2e-3f));
+  add("mirrored.json", "scale (−1, 1, 1): winding and normals", caseOptions(2e-3f));
+  return cases;
+}
+
+} // namespace
+
+const std::vector<HardCase> &hardCases() {
+  static const std::vector<HardCase> cases = makeHardCases();
+  return cases;
+}
+
+const HardCase *findHardCase(std::string_view fileName) {
+  const std::string_view name = fileName.substr(fileName.find_last_of('/') + 1);
+  for (const HardCase &c : hardCases())
+    if (c.file == name) return &c;
+  return nullptr;
+}
+
+} // namespace sl

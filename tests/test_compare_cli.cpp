@@ -1,0 +1,154 @@
+// `shadelab compare` end to end: metrics printed as lines or JSON, exit 0 whenever it compared, 3
+// when --max-error is exceeded, one-line errors for bad input, and the heat-map file.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "image/image_io.h"
+
+namespace sl {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string output; // stdout and stderr together
+};
+
+CliRun shadelab(const std::string &args, bool withStderr = true) {
+  const std::string cmd = SHADELAB_EXE " " + args + (withStderr ? " 2>&1" : " 2>/dev/null");
+  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
+  CliRun r{-1, ""};
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
+    r.output.append(buf.data(), n);
+  const int raw = pclose(pipe.release());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
+  return r;
+}
+
+int lineCount(const std::string &s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// Two 16×8 EXRs: B is A plus 0.125 in red everywhere and 0.5 at (3, 5); B's right half is
+// background (alpha 0), so 64 pixels are covered in exactly one image.
+class CompareCli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir =
+        fs::path(SHADELAB_TEST_OUTPUT_DIR) /
+        ("compare_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    ImageF a = makeImage(16, 8, glm::vec4(0.25f, 0.25f, 0.25f, 1));
+    ImageF b = a;
+    for (std::uint32_t y = 0; y < 8; ++y)
+      for (std::uint32_t x = 0; x < 16; ++x) {
+        b.at(x, y).r += 0.125f;
+        if (x >= 8) b.at(x, y).a = 0;
+      }
+    b.at(3, 5).r = 0.75f;
+    ASSERT_TRUE(writeImage(path("a.exr"), a).ok());
+    ASSERT_TRUE(writeImage(path("b.exr"), b).ok());
+    ASSERT_TRUE(writeImage(path("small.exr"), makeImage(4, 4)).ok());
+  }
+  std::string path(const std::string &name) const { return (dir / name).string(); }
+  std::string pair() const { return "compare " + path("a.exr") + " " + path("b.exr"); }
+  fs::path dir;
+};
+
+TEST_F(CompareCli, PrintsOneLinePerMetricAndExitsZero) {
+  const CliRun r = shadelab(pair());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(lineCount(r.output), 7) << r.output;
+  EXPECT_NE(r.output.find("compared: 128 pixels (16x8, mask all)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("max: 0.5 at (3, 5)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("p99: 0.125"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("coverage mismatch: 64 pixels"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("non-finite: 0 pixels"), std::string::npos) << r.output;
+
+  const CliRun same = shadelab("compare " + path("a.exr") + " " + path("a.exr"));
+  ASSERT_EQ(same.status, 0) << same.output;
+  EXPECT_NE(same.output.find("psnr: inf dB"), std::string::npos) << same.output;
+}
+
+TEST_F(CompareCli, JsonHoldsEveryMetric) {
+  const CliRun r = shadelab(pair() + " --json --mask both --peak 2", false);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["width"], 16);
+  EXPECT_EQ(j["height"], 8);
+  EXPECT_EQ(j["mask"], "both");
+  EXPECT_EQ(j["compared"], 64);
+  EXPECT_EQ(j["maxAbs"], 0.5);
+  EXPECT_EQ(j["worstX"], 3);
+  EXPECT_EQ(j["worstY"], 5);
+  EXPECT_EQ(j["p99"], 0.5); // rank ceil(0.99 · 64) = 64: the largest of 64
+  EXPECT_EQ(j["coverageMismatch"], 64);
+  EXPECT_EQ(j["nonFinite"], 0);
+  const double rmse = std::sqrt((63 * 0.125 * 0.125 + 0.25) / (3.0 * 64));
+  EXPECT_DOUBLE_EQ(j["rmse"].get<double>(), rmse);
+  EXPECT_DOUBLE_EQ(j["psnr"].get<double>(), 20.0 * std::log10(2.0 / rmse));
+  EXPECT_FALSE(j.contains("maxError"));
+
+  const CliRun same = shadelab("compare " + path("a.exr") + " " + path("a.exr") + " --json");
+  ASSERT_EQ(same.status, 0) << same.output;
+  EXPECT_TRUE(nlohmann::json::parse(same.output)["psnr"].is_null()) << same.output;
+}
+
+TEST_F(CompareCli, MaxErrorGateExitsThree) {
+  CliRun r = shadelab(pair() + " --max-error 0.25");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("max error 0.5 > --max-error 0.25"), std::string::npos) << r.output;
+  r = shadelab(pair() + " --max-error 0.5");
+  EXPECT_EQ(r.status, 0) << r.output;
+  r = shadelab(pair() + " --max-error 0.25 --json", false);
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["withinMaxError"], false);
+  EXPECT_NE(shadelab("compare --help").output.find("exit 3"), std::string::npos);
+}
+
+TEST_F(CompareCli, WritesTheHeatmap) {
+  const std::string heat = path("heat.png");
+  const CliRun r = shadelab(pair() + " --heatmap " + heat + " --heatmap-max 0.5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  Result<ImageF> img = readImage(heat);
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  ASSERT_EQ(img->width, 16u);
+  EXPECT_EQ(img->at(3, 5), glm::vec4(1, 0, 0, 1));  // the worst pixel at full scale: red
+  EXPECT_EQ(img->at(12, 2), glm::vec4(1, 0, 1, 1)); // coverage mismatch: magenta
+  EXPECT_EQ(img->at(0, 0), glm::vec4(0, 0, 1, 1));  // 0.125 = ¼ of full scale: blue
+}
+
+TEST_F(CompareCli, BadInputIsAOneLineError) {
+  for (const std::string &args :
+       {"compare " + path("missing.exr") + " " + path("a.exr"),
+        "compare " + path("a.exr") + " " + path("small.exr"), pair() + " --mask sideways",
+        pair() + " --peak 0", pair() + " --max-error -1", "compare " + path("a.exr"),
+        pair() + " --heatmap " + path("no/such/folder/heat.png")}) {
+    const CliRun r = shadelab(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_NE(r.status, 3) << args;
+    EXPECT_EQ(lineCount(r.output), 1) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.rfind("shadelab: error: ", 0), 0u) << r.output;
+  }
+  const CliRun sizes = shadelab("compare " + path("a.exr") + " " + path("small.exr"));
+  EXPECT_NE(sizes.output.find("images differ in size: 16x8 vs 4x4"), std::string::npos)
+      << sizes.output;
+  EXPECT_NE(shadelab("compare " + path("missing.exr") + " " + path("a.exr"))
+                .output.find("missing.exr: no such file"),
+            std::string::npos);
+}
+
+} // namespace
+} // namespace sl

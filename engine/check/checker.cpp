@@ -24,10 +24,14 @@ const double kMinDistance = double(shading::kMinLightDistance);
 const double kMinDenominator = double(shading::kMinAttenuationDenominator);
 
 // Slack of the bound for float rounding (sums, interpolation, inversesqrt) and for pow, whose
-// Vulkan precision is about 3.3e-7·α relative (so pow(1, α) may exceed 1 for a huge α).
+// Vulkan precision is about 3.3e-7·α relative near a base of 1 (pow is exp2(α·log2(b)) with
+// log2 allowed an absolute error of 2^-21). The pow slack is capped at 1 %: beyond α ≈ 2.5e4 the
+// precision rules would let pow(b ≤ 1, α) overshoot 1 by any amount (Inf for α > 2.7e8), and
+// that is a robustness hole the checker should report, not excuse (docs/robustness.md).
 constexpr double kBoundRelativeSlack = 1e-4;
 constexpr double kBoundAbsoluteSlack = 1e-6;
 constexpr double kPowSlackPerShininess = 4e-7;
+constexpr double kMaxPowSlack = 0.01;
 
 // Rasterisers place a pixel's sample differently by sub-pixel amounts (vertex snapping to 1/256
 // pixel, barycentric rounding: about 0.0035 pixel measured between lavapipe and the reference), so
@@ -168,7 +172,7 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
   m.method = method;
   m.bound = bound;
   m.scan = scanImage(gpu);
-  std::optional<PixelSample> largest;
+  std::optional<PixelSample> largest, overBound;
   for (std::uint32_t y = 0; y < gpu.height; ++y)
     for (std::uint32_t x = 0; x < gpu.width; ++x) {
       const glm::vec4 &p = gpu.at(x, y);
@@ -177,6 +181,8 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
       for (int c = 0; c < 3; ++c) {
         if (isNonFinite(p[c])) continue;
         over = over || p[c] > bound[c];
+        if (p[c] > bound[c] && (!overBound || p[c] / bound[c] > overBound->error))
+          overBound = PixelSample{{x, y}, glm::vec3(p), glm::vec3(0.0f), p[c] / bound[c]};
         if (o.exactValue) exact = exact && p[c] == *o.exactValue;
         if (!largest || p[c] > largest->error)
           largest = PixelSample{{x, y}, glm::vec3(p), glm::vec3(0.0f), p[c]};
@@ -186,11 +192,16 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
     }
   if (largest) m.maxValue = largest->error;
   if (ref) compareWithReference(scene, gpu, *ref, o, m);
+  // The pixel to look at: the first non-finite one, else the most over the bound, else the
+  // largest comparison error, else the largest value.
   if (m.scan.firstNonFinite) {
     const glm::uvec2 q = *m.scan.firstNonFinite;
     m.worst = PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
                           ref ? glm::vec3(ref->at(q.x, q.y)) : glm::vec3(0.0f),
                           std::numeric_limits<float>::infinity()};
+  } else if (overBound) {
+    m.worst = overBound;
+    if (ref) m.worst->reference = glm::vec3(ref->at(overBound->pixel.x, overBound->pixel.y));
   } else if (!m.worst && largest) {
     m.worst = largest;
     m.worst->error = 0.0f;
@@ -256,7 +267,8 @@ glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes) {
     const Object &object = scene.objects[i];
     const Material &m = scene.materials.at(object.material);
     const Box box = worldBox(object, meshes ? (*meshes)[i] : buildMesh(object.mesh));
-    const double powSlack = 1.0 + kPowSlackPerShininess * double(m.shininess);
+    const double powSlack =
+        1.0 + std::min(kPowSlackPerShininess * double(m.shininess), kMaxPowSlack);
     glm::dvec3 sum(0.0);
     for (const Light &l : scene.lights) {
       sum += glm::dvec3(m.ambient) * glm::dvec3(l.ambient);

@@ -124,9 +124,9 @@ inline bool isCovered(const glm::vec4 &p) {
 
 FloatScan scanImage(const ImageF &image);
 
-// Σ_lights ka·Ia + (kd·Id + ks·Is·(1 + 4e-7·α))·f_max, maximised over the objects' materials,
-// with a relative slack of 1e-4 and an absolute one of 1e-6 for float rounding (the pow factor
-// allows the Vulkan precision of pow, about 3.3e-7·α relative). f_max is 1 for directional
+// Σ_lights ka·Ia + (kd·Id + ks·Is·(1 + min(4e-7·α, 0.01)))·f_max, maximised over the objects'
+// materials, with a relative slack of 1e-4 and an absolute one of 1e-6 for float rounding (the
+// pow factor allows the Vulkan precision of pow, about 3.3e-7·α relative). f_max is 1 for directional
 // lights and 1/max(a + b·d + c·d², 1e-8) at d = the larger of the shader's clamp 1e-4 and the
 // distance from the light to the object's world bounding box. A channel whose bound overflows a
 // float is +Inf.

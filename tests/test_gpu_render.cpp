@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gpu_fixture.h"
+#include "reference/exact_reference.h"
 #include "scene/primitives.h"
 #include "scene/scene_loader.h"
 #include "scene/transform.h"
@@ -358,6 +359,47 @@ TEST_F(GpuTest, TwoRenderersInOneProcessAgree) {
   destroyOffscreenTarget(context, target);
   destroyGpuScene(*second, gpuScene);
   destroyRenderer(*second);
+}
+
+// MSAA: against a 4×4-supersampled exact reference, the error along the silhouette falls from
+// 1 to 4 samples, and coverage (alpha) becomes fractional there.
+TEST_F(GpuTest, MsaaReducesEdgeErrorAgainstASupersampledReference) {
+  Scene s = baseScene(96);
+  s.objects.push_back(sphereObject(128, 64));
+  s.lights = {ambientLight(), light("directional")};
+  const ImageF ref = renderExactReference(s, {.samplesPerAxis = 4}).image;
+  auto edgeError = [&](std::uint32_t samples) {
+    GpuScene gpuScene = uploadScene(renderer, s);
+    OffscreenTarget target =
+        createOffscreenTarget(context, {s.output.width, s.output.height}, ColorFormat::Float32, samples);
+    renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Phong});
+    const ImageF img = readbackImage(target);
+    destroyOffscreenTarget(context, target);
+    destroyGpuScene(renderer, gpuScene);
+    double sum = 0;
+    std::size_t fractional = 0;
+    for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+      sum += std::abs(double(img.pixels[i].a) - double(ref.pixels[i].a)); // coverage error
+      fractional += img.pixels[i].a > 0.01f && img.pixels[i].a < 0.99f;
+    }
+    return std::pair(sum, fractional);
+  };
+  ASSERT_TRUE(checkSampleCount(context, 4).ok()) << "every Vulkan device supports 4 samples";
+  const auto [error1, fractional1] = edgeError(1);
+  const auto [error4, fractional4] = edgeError(4);
+  EXPECT_EQ(fractional1, 0u);
+  EXPECT_GT(fractional4, 50u);
+  std::printf("coverage error against 4x4 supersampling: 1 sample %.2f, 4 samples %.2f (pixels)\n", error1, error4);
+  EXPECT_LT(error4, 0.6 * error1) << "1 sample: " << error1 << ", 4 samples: " << error4;
+}
+
+TEST_F(GpuTest, UnsupportedSampleCountListsTheSupportedOnes) {
+  const std::vector<std::uint32_t> counts = supportedSampleCounts(context);
+  ASSERT_FALSE(counts.empty());
+  EXPECT_EQ(counts.front(), 1u);
+  Result<void> bad = checkSampleCount(context, 128);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("supported: 1"), std::string::npos) << bad.error().message;
 }
 
 TEST_F(GpuTest, EmptySceneIsBackgroundWithZeroCoverage) {

@@ -854,3 +854,15 @@ TEST(CheckCommand, OneLinePerScenePerPipelineAndTheExitStatus) {
 
 } // namespace
 } // namespace sl::test
+namespace sl::test { namespace {
+TEST_F(GpuTest, TmpGouraudNeg) {
+  Result<Scene> sc = loadSceneFile("/tmp/probe/fuzz_27_4.json");
+  ASSERT_TRUE(sc.ok());
+  CheckOptions o; o.methods = {ShadingMethod::Gouraud}; o.keepImages = true; o.compare = true;
+  const CheckResult r = checkScene(renderer, *sc, o);
+  std::printf("%s\n", describe(r.methods[0], o).c_str());
+  auto &m = r.methods[0];
+  glm::uvec2 q = *m.scan.mostNegativePixel;
+  for (int y = int(q.y) - 2; y <= int(q.y) + 2; ++y) { for (int x = int(q.x) - 2; x <= int(q.x) + 2; ++x) std::printf("%11.4g/%11.4g ", m.gpu.at(x,y).r, m.reference.at(x,y).r); std::printf("\n"); }
+}
+}}

@@ -511,3 +511,28 @@ TEST(ShadingMethod, ParsesItsOwnNames) {
 
 } // namespace
 } // namespace sl
+
+namespace sl {
+namespace {
+
+TEST(SceneLoaderSamples, PowerOfTwoAccepted) {
+  Result<Scene> s = parseScene(R"({ "output": { "samples": 4 } })", "s.json");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->output.samples, 4u);
+  Result<Scene> d = parseScene("{}", "d.json");
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->output.samples, 1u);
+}
+
+TEST(SceneLoaderSamples, NotAPowerOfTwoOrOutOfRangeIsAnError) {
+  Result<Scene> three = parseScene(R"({ "output": { "samples": 3 } })", "s.json");
+  ASSERT_FALSE(three.ok());
+  EXPECT_NE(three.error().message.find("s.json: output.samples: must be a power of two"), std::string::npos)
+      << three.error().message;
+  Result<Scene> zero = parseScene(R"({ "output": { "samples": 0 } })", "s.json");
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.error().message.find("output.samples"), std::string::npos) << zero.error().message;
+}
+
+} // namespace
+} // namespace sl

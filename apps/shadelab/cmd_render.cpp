@@ -22,6 +22,7 @@ struct RenderOptions {
   std::string size;
   bool linear = false;
   int frames = 0;
+  int samples = 0; // 0: the scene's output.samples
   DeviceOptions device;
 };
 
@@ -73,6 +74,7 @@ int runRender(const RenderOptions &o) {
     scene.output.width = size->width;
     scene.output.height = size->height;
   }
+  if (o.samples > 0) scene.output.samples = std::uint32_t(o.samples);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
   Session s;
@@ -84,6 +86,9 @@ int runRender(const RenderOptions &o) {
   if (scene.output.width > maxDim || scene.output.height > maxDim)
     return fail(fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
                             scene.output.width, scene.output.height, maxDim));
+  if (Result<void> ok = checkSampleCount(s.context, scene.output.samples); !ok)
+    return fail(fmt::format("{}: {}", o.samples > 0 ? "--samples" : o.scene + ": output.samples",
+                            ok.error().message));
   Result<Renderer> renderer = createRenderer(s.context);
   if (!renderer) return fail(renderer.error().message);
   s.renderer = std::move(*renderer);
@@ -92,7 +97,8 @@ int runRender(const RenderOptions &o) {
   const ColorFormat format = floatOutput ? ColorFormat::Float32
                              : o.linear  ? ColorFormat::Unorm8
                                          : ColorFormat::Srgb8;
-  s.target = createOffscreenTarget(s.context, {scene.output.width, scene.output.height}, format);
+  s.target = createOffscreenTarget(s.context, {scene.output.width, scene.output.height}, format,
+                                   scene.output.samples);
 
   const FrameOptions frameOptions{.shading = shading};
   const FrameTiming first = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
@@ -156,6 +162,11 @@ Command addRenderCommand(CLI::App &app) {
                   "per frame, and "
                   "shader invocation counts")
       ->check(CLI::Range(0, 100000));
+  cmd->add_option(
+         "--samples", o->samples,
+         "MSAA samples per pixel (overrides output.samples); the device's supported counts "
+         "are listed by `shadelab info`")
+      ->check(CLI::Range(1, 64));
   addDeviceOptions(*cmd, o->device);
   return [o] { return runRender(*o); };
 }

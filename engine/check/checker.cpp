@@ -192,13 +192,18 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
     }
   if (largest) m.maxValue = largest->error;
   if (ref) compareWithReference(scene, gpu, *ref, o, m);
-  // The pixel to look at: the first non-finite one, else the most over the bound, else the
+  // The pixel to look at: the first non-finite one, else the most negative, else the most over
+  // the bound, else the
   // largest comparison error, else the largest value.
   if (m.scan.firstNonFinite) {
     const glm::uvec2 q = *m.scan.firstNonFinite;
     m.worst = PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
                           ref ? glm::vec3(ref->at(q.x, q.y)) : glm::vec3(0.0f),
                           std::numeric_limits<float>::infinity()};
+  } else if (m.scan.mostNegativePixel) {
+    const glm::uvec2 q = *m.scan.mostNegativePixel;
+    m.worst = PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
+                          ref ? glm::vec3(ref->at(q.x, q.y)) : glm::vec3(0.0f), m.scan.mostNegative};
   } else if (overBound) {
     m.worst = overBound;
     if (ref) m.worst->reference = glm::vec3(ref->at(overBound->pixel.x, overBound->pixel.y));
@@ -209,7 +214,9 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
 
   if (m.scan.nan || m.scan.inf)
     m.failures.push_back(fmt::format("{} NaN and {} Inf channels", m.scan.nan, m.scan.inf));
-  if (m.scan.negative) m.failures.push_back(fmt::format("{} negative channels", m.scan.negative));
+  if (m.scan.negative)
+    m.failures.push_back(fmt::format("{} negative channels (down to {:.3g})", m.scan.negative,
+                                     m.scan.mostNegative));
   if (isNonFinite(bound.r) || isNonFinite(bound.g) || isNonFinite(bound.b))
     m.failures.push_back("the analytic bound overflows a float (intensity × attenuation)");
   if (m.aboveBound)
@@ -255,6 +262,10 @@ FloatScan scanImage(const ImageF &image) {
           if (!s.firstNonFinite) s.firstNonFinite = glm::uvec2(x, y);
         } else if (covered && p[c] < 0.0f) {
           ++s.negative;
+          if (p[c] < s.mostNegative) {
+            s.mostNegative = p[c];
+            s.mostNegativePixel = glm::uvec2(x, y);
+          }
         }
       }
     }

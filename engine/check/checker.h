@@ -77,7 +77,8 @@ struct FloatScan {
   std::size_t nan = 0;      // channels (of all four, every pixel) that are NaN
   std::size_t inf = 0;      // ... ±Inf
   std::size_t negative = 0; // finite channels < 0 in covered pixels
-  std::optional<glm::uvec2> firstNonFinite;
+  float mostNegative = 0.0f;
+  std::optional<glm::uvec2> firstNonFinite, mostNegativePixel;
 };
 
 struct MethodCheck {

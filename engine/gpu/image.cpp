@@ -22,7 +22,8 @@ bool supportsFormat(const GpuContext &c, VkFormat format, VkFormatFeatureFlags f
 }
 
 Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
-                    VkImageUsageFlags usage, std::uint32_t mipLevels) {
+                    VkImageUsageFlags usage, std::uint32_t mipLevels,
+                    VkSampleCountFlagBits samples) {
   Image img;
   img.format = format;
   img.extent = extent;
@@ -34,7 +35,7 @@ Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
                                .extent = {extent.width, extent.height, 1},
                                .mipLevels = mipLevels,
                                .arrayLayers = 1,
-                               .samples = VK_SAMPLE_COUNT_1_BIT,
+                               .samples = samples,
                                .tiling = VK_IMAGE_TILING_OPTIMAL,
                                .usage = usage,
                                .sharingMode = VK_SHARING_MODE_EXCLUSIVE,

@@ -20,7 +20,8 @@ struct Image {
 };
 
 Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
-                    VkImageUsageFlags usage, std::uint32_t mipLevels = 1);
+                    VkImageUsageFlags usage, std::uint32_t mipLevels = 1,
+                    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
 void destroyImage(const GpuContext &c, Image &image);
 
 // Whole-image layout transition (synchronization2), all mip levels.

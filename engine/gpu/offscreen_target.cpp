@@ -1,6 +1,10 @@
 #include "gpu/offscreen_target.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+
+#include <fmt/format.h>
 #include <cstring>
 
 #include "gpu/commands.h"
@@ -22,13 +26,39 @@ VkFormat toVkFormat(ColorFormat f) {
 
 std::uint32_t bytesPerPixel(ColorFormat f) { return f == ColorFormat::Float32 ? 16 : 4; }
 
-OffscreenTarget createOffscreenTarget(const GpuContext &c, VkExtent2D extent, ColorFormat format) {
+std::vector<std::uint32_t> supportedSampleCounts(const GpuContext &c) {
+  const VkSampleCountFlags flags = c.properties.limits.framebufferColorSampleCounts &
+                                   c.properties.limits.framebufferDepthSampleCounts;
+  std::vector<std::uint32_t> counts;
+  for (std::uint32_t n = 1; n <= 64; n *= 2)
+    if (flags & n) counts.push_back(n);
+  return counts;
+}
+
+Result<void> checkSampleCount(const GpuContext &c, std::uint32_t samples) {
+  const std::vector<std::uint32_t> counts = supportedSampleCounts(c);
+  if (std::find(counts.begin(), counts.end(), samples) != counts.end()) return {};
+  std::string list;
+  for (std::uint32_t n : counts) list += (list.empty() ? "" : ", ") + std::to_string(n);
+  return Error{fmt::format("{} samples per pixel are not supported by {} (supported: {})", samples,
+                           c.chosen.name, list)};
+}
+
+OffscreenTarget createOffscreenTarget(const GpuContext &c, VkExtent2D extent, ColorFormat format,
+                                      std::uint32_t samples) {
   OffscreenTarget t;
   t.format = format;
   t.extent = extent;
+  t.samples = VkSampleCountFlagBits(samples);
   t.color = createImage2D(c, toVkFormat(format), extent,
                           VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-  t.depth = createImage2D(c, kDepthFormat, extent, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+  if (samples > 1)
+    t.msaaColor =
+        createImage2D(c, toVkFormat(format), extent,
+                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+                      1, t.samples);
+  t.depth = createImage2D(c, kDepthFormat, extent, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 1,
+                          t.samples);
   t.readback = createBuffer(c, VkDeviceSize(extent.width) * extent.height * bytesPerPixel(format),
                             VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::HostVisible);
   return t;
@@ -37,6 +67,7 @@ OffscreenTarget createOffscreenTarget(const GpuContext &c, VkExtent2D extent, Co
 void destroyOffscreenTarget(const GpuContext &c, OffscreenTarget &t) {
   destroyBuffer(c, t.readback);
   destroyImage(c, t.depth);
+  destroyImage(c, t.msaaColor);
   destroyImage(c, t.color);
   t = OffscreenTarget{};
 }

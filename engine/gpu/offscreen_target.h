@@ -1,7 +1,8 @@
 #pragma once
 // An offscreen render target: one colour image (RGBA32F for exact values, RGBA8 sRGB or RGBA8
 // UNORM for 8-bit output), a D32 depth image, and a host-visible buffer the colour is copied into
-// for readback.
+// for readback. With MSAA (samples > 1) the draws go to a multisampled colour and depth image and
+// are resolved (averaged) into `color` at the end of rendering.
 #include <cstdint>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "gpu/buffer.h"
 #include "gpu/context.h"
 #include "gpu/image.h"
+#include "core/result.h"
 #include "image/image.h"
 
 namespace sl {
@@ -27,12 +29,20 @@ inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 struct OffscreenTarget {
   ColorFormat format = ColorFormat::Float32;
   VkExtent2D extent{};
-  Image color;
-  Image depth;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  Image color;     // single-sample: what is read back
+  Image msaaColor; // multisampled draw target, only when samples > 1
+  Image depth;     // at `samples`
   Buffer readback; // host-visible, width × height × bytesPerPixel
 };
 
-OffscreenTarget createOffscreenTarget(const GpuContext &c, VkExtent2D extent, ColorFormat format);
+OffscreenTarget createOffscreenTarget(const GpuContext &c, VkExtent2D extent, ColorFormat format,
+                                      std::uint32_t samples = 1);
+
+// The sample counts the device supports for colour and depth targets, e.g. {1, 4} on lavapipe.
+std::vector<std::uint32_t> supportedSampleCounts(const GpuContext &c);
+// Fails with a message listing the supported counts.
+Result<void> checkSampleCount(const GpuContext &c, std::uint32_t samples);
 void destroyOffscreenTarget(const GpuContext &c, OffscreenTarget &t);
 
 // Records the copy of the colour image (in COLOR_ATTACHMENT_OPTIMAL after rendering) into the

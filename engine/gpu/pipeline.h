@@ -33,6 +33,7 @@ struct GraphicsPipelineDesc {
   VkFormat colorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
 };
 
 VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc,

@@ -50,10 +50,16 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   beginStatistics(cmd, r.statistics);
   recordFlatPass(r, s, cmd, lights, o);
 
+  const bool msaa = target.samples > VK_SAMPLE_COUNT_1_BIT;
   transitionImage(cmd, target.color, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  if (msaa)
+    transitionImage(
+        cmd, target.msaaColor, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
   transitionImage(
       cmd, target.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
       VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
@@ -63,10 +69,14 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   const glm::vec3 bg = scene.output.background;
   const VkRenderingAttachmentInfo colorAttachment{
       .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
-      .imageView = target.color.view,
+      // With MSAA: draw into the multisampled image, average its samples into `color`.
+      .imageView = msaa ? target.msaaColor.view : target.color.view,
       .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+      .resolveMode = msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
+      .resolveImageView = msaa ? target.color.view : VK_NULL_HANDLE,
+      .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
       .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
-      .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+      .storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
       .clearValue = {.color = {{bg.r, bg.g, bg.b, 0.0f}}}}; // alpha 0: background (coverage)
   const VkRenderingAttachmentInfo depthAttachment{
       .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
@@ -97,7 +107,8 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
     const PipelineKind kind = kindFor(d, o);
-    VkPipeline p = graphicsPipeline(r, {kind, lights, d.specular, target.color.format, o.naive});
+    VkPipeline p = graphicsPipeline(
+        r, {kind, lights, d.specular, target.color.format, o.naive, std::uint32_t(target.samples)});
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
     vkCmdSetFrontFace(cmd,
                       d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);

@@ -44,10 +44,11 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
-  return fmt::format("{}{} a{} d{} p{} s{} {}{}", toString(k.kind), suffix, k.lights.ambient,
+  return fmt::format("{}{} a{} d{} p{} s{} {}{}{}", toString(k.kind), suffix, k.lights.ambient,
                      k.lights.directional, k.lights.point, k.lights.spot,
                      k.specular == SpecularModel::Blinn ? "blinn" : "phong",
-                     k.naive ? fmt::format(" naive{}", k.naive) : "");
+                     k.naive ? fmt::format(" naive{}", k.naive) : "",
+                     k.samples > 1 ? fmt::format(" msaa{}", k.samples) : "");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -129,6 +130,7 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
   desc.layout = r.pipelineLayout;
   desc.colorFormat = key.colorFormat;
   desc.specialization = specialization(key);
+  desc.samples = VkSampleCountFlagBits(key.samples);
   switch (key.kind) {
   case PipelineKind::Flat:
     desc.vertexShader = r.shaders.at("flat.vert"); // pulls its vertices from storage buffers

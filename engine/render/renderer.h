@@ -33,11 +33,12 @@ struct PipelineVariantKey {
   LightCounts lights;
   SpecularModel specular;
   VkFormat colorFormat;    // VK_FORMAT_UNDEFINED for the flat compute pass
-  std::uint32_t naive = 0; // gpu::kNaive* bits: negative-control variants (tests only)
+  std::uint32_t naive = 0;   // gpu::kNaive* bits: negative-control variants (tests only)
+  std::uint32_t samples = 1; // MSAA samples of the target
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
-                        k.lights.spot, k.specular, k.colorFormat, k.naive);
+                        k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples);
     };
     return t(*this) < t(o);
   }

@@ -104,6 +104,7 @@ struct Output {
   std::uint32_t height = 600;
   ShadingMethod shading = ShadingMethod::Phong;
   glm::vec3 background{0.0f}; // linear RGB of pixels no object covers
+  std::uint32_t samples = 1;  // MSAA samples per pixel: a power of two the device supports
 };
 
 struct Scene {

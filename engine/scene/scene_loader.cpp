@@ -340,7 +340,8 @@ glm::vec3 readDirection(const Node &n) {
 constexpr std::string_view kSceneFields[] = {"comment", "camera",    "output",
                                              "lights",  "materials", "objects"};
 constexpr std::string_view kCameraFields[] = {"position", "target", "up", "fov_y", "near", "far"};
-constexpr std::string_view kOutputFields[] = {"width", "height", "shading", "background"};
+constexpr std::string_view kOutputFields[] = {"width", "height", "shading", "background",
+                                              "samples"};
 constexpr std::string_view kMaterialFields[] = {"ambient", "diffuse", "specular", "shininess",
                                                 "specular_model"};
 constexpr std::string_view kObjectFields[] = {"name",     "mesh",  "material", "position",
@@ -410,6 +411,13 @@ Output readOutput(const Node &n) {
   if (auto f = member(n, "shading"))
     output.shading = readEnum(*f, kShadingMethods, "shading method");
   if (auto f = member(n, "background")) output.background = readColor(*f);
+  if (auto f = member(n, "samples")) {
+    output.samples = readIntegerIn(*f, 1, 64);
+    // Vulkan sample counts are powers of two; which ones a device offers is checked at render time.
+    if ((output.samples & (output.samples - 1)) != 0)
+      fail(f->path,
+           fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", output.samples));
+  }
   return output;
 }
 

@@ -10,13 +10,18 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gpu_fixture.h"
+#include <fstream>
+
 #include "reference/exact_reference.h"
+#include "render/features.h"
 #include "scene/primitives.h"
 #include "scene/scene_loader.h"
 #include "scene/transform.h"
 
 namespace sl::test {
 namespace {
+
+namespace fs = std::filesystem;
 
 // GPU and CPU run the same float formulas; differences come from FMA contraction, pow/inversesqrt
 // approximations (Vulkan allows ~3 ulp and 2^-21 relative) and barycentric rounding.
@@ -370,8 +375,8 @@ TEST_F(GpuTest, MsaaReducesEdgeErrorAgainstASupersampledReference) {
   const ImageF ref = renderExactReference(s, {.samplesPerAxis = 4}).image;
   auto edgeError = [&](std::uint32_t samples) {
     GpuScene gpuScene = uploadScene(renderer, s);
-    OffscreenTarget target =
-        createOffscreenTarget(context, {s.output.width, s.output.height}, ColorFormat::Float32, samples);
+    OffscreenTarget target = createOffscreenTarget(context, {s.output.width, s.output.height},
+                                                   ColorFormat::Float32, samples);
     renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Phong});
     const ImageF img = readbackImage(target);
     destroyOffscreenTarget(context, target);
@@ -389,7 +394,8 @@ TEST_F(GpuTest, MsaaReducesEdgeErrorAgainstASupersampledReference) {
   const auto [error4, fractional4] = edgeError(4);
   EXPECT_EQ(fractional1, 0u);
   EXPECT_GT(fractional4, 50u);
-  std::printf("coverage error against 4x4 supersampling: 1 sample %.2f, 4 samples %.2f (pixels)\n", error1, error4);
+  std::printf("coverage error against 4x4 supersampling: 1 sample %.2f, 4 samples %.2f (pixels)\n",
+              error1, error4);
   EXPECT_LT(error4, 0.6 * error1) << "1 sample: " << error1 << ", 4 samples: " << error4;
 }
 
@@ -400,6 +406,90 @@ TEST_F(GpuTest, UnsupportedSampleCountListsTheSupportedOnes) {
   Result<void> bad = checkSampleCount(context, 128);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("supported: 1"), std::string::npos) << bad.error().message;
+}
+
+// --- only what a scene uses: passes and pipeline variants
+// -----------------------------------------
+
+TEST_F(GpuTest, FlatPassIsRecordedOnlyWhenAnObjectIsFlat) {
+  Scene s = baseScene(48);
+  s.objects.push_back(sphereObject(12, 6));
+  s.lights = {ambientLight(), light("point")};
+  GpuScene gpuScene = uploadScene(renderer, s);
+  OffscreenTarget target = createOffscreenTarget(context, {48, 48}, ColorFormat::Float32);
+  const FrameTiming phong =
+      renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Phong});
+  EXPECT_TRUE(renderer.flatComputePipelines.empty())
+      << "a phong-only frame created the flat pass's pipeline";
+  const std::vector<std::string> phongPasses = framePasses(deriveFeatures(s, ShadingMethod::Phong));
+  EXPECT_EQ(phongPasses.size(), 2u);
+  EXPECT_EQ(phongPasses[0].rfind("main", 0), 0u);
+  const FrameTiming flat =
+      renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Flat});
+  EXPECT_EQ(renderer.flatComputePipelines.size(), 1u);
+  EXPECT_EQ(framePasses(deriveFeatures(s, ShadingMethod::Flat))[0].rfind("flat-faces", 0), 0u);
+  if (context.hasPipelineStatistics) {
+    EXPECT_EQ(phong.statistics->computeInvocations, 0u);
+    EXPECT_GE(flat.statistics->computeInvocations, gpuScene.triangleCount);
+  }
+  destroyOffscreenTarget(context, target);
+  destroyGpuScene(renderer, gpuScene);
+}
+
+TEST_F(GpuTest, EditingALightNeverCreatesAPipelineChangingTheCountDoes) {
+  Scene s = baseScene(32);
+  s.objects.push_back(sphereObject(8, 4));
+  s.lights = {ambientLight(), light("point")};
+  GpuScene gpuScene = uploadScene(renderer, s);
+  OffscreenTarget target = createOffscreenTarget(context, {32, 32}, ColorFormat::Float32);
+  renderFrame(renderer, gpuScene, s, target);
+  const std::size_t created = renderer.creations.size();
+  s.lights[1].diffuse = {0.1f, 0.9f, 0.2f};
+  s.lights[1].position = {-2.0f, 1.0f, 1.0f};
+  s.lights[1].attenuation = {1.0f, 0.5f, 0.5f};
+  renderFrame(renderer, gpuScene, s, target);
+  EXPECT_EQ(renderer.creations.size(), created) << "changing a light's values compiled a pipeline";
+  s.lights.push_back(light("spot"));
+  renderFrame(renderer, gpuScene, s, target);
+  EXPECT_EQ(renderer.creations.size(), created + 1)
+      << "a new light type needs exactly one new variant";
+  destroyOffscreenTarget(context, target);
+  destroyGpuScene(renderer, gpuScene);
+}
+
+TEST_F(GpuTest, PipelineCacheIsSavedAndAForeignFileIsIgnored) {
+  const fs::path file = testOutputDir() / "pipeline-cache-test.bin";
+  fs::remove(file);
+  ::setenv("SHADELAB_PIPELINE_CACHE", file.c_str(), 1);
+  {
+    Result<Renderer> r = createRenderer(context);
+    ASSERT_TRUE(r.ok());
+    EXPECT_FALSE(r->pipelineCache.loaded);
+    destroyRenderer(*r);
+  }
+  ASSERT_TRUE(fs::exists(file));
+  EXPECT_GE(fs::file_size(file), sizeof(VkPipelineCacheHeaderVersionOne));
+  {
+    Result<Renderer> r = createRenderer(context);
+    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r->pipelineCache.loaded) << "a cache written for this device was not taken";
+    destroyRenderer(*r);
+  }
+  std::ofstream(file, std::ios::binary) << std::string(64, '\x5a'); // not a pipeline cache
+  {
+    Result<Renderer> r = createRenderer(context);
+    ASSERT_TRUE(r.ok());
+    EXPECT_FALSE(r->pipelineCache.loaded) << "a foreign cache file was handed to the driver";
+    Scene s = baseScene(16);
+    s.objects.push_back(sphereObject(8, 4));
+    GpuScene gpuScene = uploadScene(*r, s);
+    OffscreenTarget target = createOffscreenTarget(context, {16, 16}, ColorFormat::Float32);
+    renderFrame(*r, gpuScene, s, target);
+    destroyOffscreenTarget(context, target);
+    destroyGpuScene(*r, gpuScene);
+    destroyRenderer(*r);
+  }
+  ::unsetenv("SHADELAB_PIPELINE_CACHE");
 }
 
 TEST_F(GpuTest, EmptySceneIsBackgroundWithZeroCoverage) {

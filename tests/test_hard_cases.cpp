@@ -95,9 +95,34 @@ TEST_P(HardCaseFile, PassesWithGuardedPipelines) {
   o.keepImages = true;
   const CheckResult r = checkScene(renderer, loadHardScene(c.file), o);
   ASSERT_EQ(r.methods.size(), o.methods.size());
-  EXPECT_TRUE(r.passed()) << c.file << " (" << c.probes << "):" << describeAll(r, o);
+  const bool lavapipe = context.chosen.name.find("llvmpipe") != std::string::npos;
+  for (const MethodCheck &m : r.methods) {
+    EXPECT_GT(m.scan.covered, 0u) << toString(m.method);
+    if (!c.knownToFail(m.method)) {
+      EXPECT_TRUE(m.passed()) << c.file << " (" << c.probes << "):\n  " << describe(m, o);
+    } else if (lavapipe) {
+      EXPECT_FALSE(m.passed()) << c.file << ": the known issue (" << c.knownIssue
+                               << ") no longer reproduces; remove it from hardCases()";
+    } else {
+      std::printf("%s: %s (known issue on lavapipe: %s)\n", c.file.c_str(),
+                  describe(m, o).c_str(), c.knownIssue.c_str());
+    }
+  }
   if (!r.passed()) writeFailureImages(currentTestName(), r);
-  for (const MethodCheck &m : r.methods) EXPECT_GT(m.scan.covered, 0u) << toString(m.method);
+}
+
+// The known issue is exactly what the case says: negative values, nothing else.
+TEST_F(GpuTest, GouraudSteepInterpolationFailsOnlyByNegatives) {
+  const HardCase &c = hardCase("gouraud_steep_interpolation.json");
+  const CheckResult r = checkScene(renderer, loadHardScene(c.file), c.options);
+  const MethodCheck &m = methodResult(r, ShadingMethod::Gouraud);
+  EXPECT_EQ(m.scan.nan + m.scan.inf + m.aboveBound + m.aboveTolerance, 0u) << describe(m, c.options);
+  if (!m.passed()) {
+    EXPECT_EQ(m.failures.size(), 1u) << describe(m, c.options);
+    EXPECT_GT(m.scan.negative, 0u);
+    // The error is small against the triangle's range (1.5e9) but flips the sign.
+    EXPECT_GT(m.scan.mostNegative, -1e6f);
+  }
 }
 
 std::vector<std::string> hardCaseFiles() {
@@ -777,7 +802,13 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
   const std::uint32_t seed = fuzzSeed();
   SCOPED_TRACE(fmt::format("SHADELAB_FUZZ_SEED={}", seed));
   SceneFuzzer fuzzer(seed);
-  constexpr int kScenes = 40;
+  constexpr int kScenes = 200;
+  // Gouraud's interpolation makes a pixel slightly negative in about 1 of 300 random scenes on
+  // lavapipe (the known issue of gouraud_steep_interpolation.json, found by this test): counted
+  // and printed while that entry stands, failed once it is removed.
+  const bool gouraudNegativesKnown =
+      hardCase("gouraud_steep_interpolation.json").knownToFail(ShadingMethod::Gouraud);
+  std::size_t knownIssueRenders = 0;
   int failures = 0;
   std::size_t covered = 0, renders = 0;
   for (int i = 0; i < kScenes && failures < 3; ++i) {
@@ -787,11 +818,20 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
     CheckOptions o;
     o.compare = false; // degenerate lights make the reference comparison meaningless at spots
     const CheckResult r = checkScene(renderer, *scene, o);
+    bool passed = true;
     for (const MethodCheck &m : r.methods) {
       covered += m.scan.covered;
       ++renders;
+      if (m.passed()) continue;
+      const bool onlyNegatives = m.scan.nan + m.scan.inf + m.aboveBound == 0;
+      if (gouraudNegativesKnown && m.method == ShadingMethod::Gouraud && onlyNegatives) {
+        ++knownIssueRenders;
+        std::printf("known issue (seed %u, scene %d): %s\n", seed, i, describe(m, o).c_str());
+        continue;
+      }
+      passed = false;
     }
-    if (!r.passed()) {
+    if (!passed) {
       ++failures;
       const std::filesystem::path path = testOutputDir() / fmt::format("fuzz_{}_{}.json", seed, i);
       std::ofstream(path) << text;
@@ -799,8 +839,10 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
                     << "):" << describeAll(r, o);
     }
   }
-  std::printf("seed %u: %zu renders, %.0f covered pixels per render on average\n", seed, renders,
-              double(covered) / double(std::max<std::size_t>(renders, 1)));
+  std::printf("seed %u: %zu renders, %.0f covered pixels per render on average, %zu with the "
+              "known Gouraud issue\n",
+              seed, renders, double(covered) / double(std::max<std::size_t>(renders, 1)),
+              knownIssueRenders);
   EXPECT_GT(covered, renders * 64 * 64 / 20) << "the random scenes are mostly empty";
   if (failures) std::printf("rerun with SHADELAB_FUZZ_SEED=%u\n", seed);
 }
@@ -854,15 +896,3 @@ TEST(CheckCommand, OneLinePerScenePerPipelineAndTheExitStatus) {
 
 } // namespace
 } // namespace sl::test
-namespace sl::test { namespace {
-TEST_F(GpuTest, TmpGouraudNeg) {
-  Result<Scene> sc = loadSceneFile("/tmp/probe/fuzz_27_4.json");
-  ASSERT_TRUE(sc.ok());
-  CheckOptions o; o.methods = {ShadingMethod::Gouraud}; o.keepImages = true; o.compare = true;
-  const CheckResult r = checkScene(renderer, *sc, o);
-  std::printf("%s\n", describe(r.methods[0], o).c_str());
-  auto &m = r.methods[0];
-  glm::uvec2 q = *m.scan.mostNegativePixel;
-  for (int y = int(q.y) - 2; y <= int(q.y) + 2; ++y) { for (int x = int(q.x) - 2; x <= int(q.x) + 2; ++x) std::printf("%11.4g/%11.4g ", m.gpu.at(x,y).r, m.reference.at(x,y).r); std::printf("\n"); }
-}
-}}

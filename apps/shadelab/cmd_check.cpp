@@ -88,7 +88,9 @@ int runCheck(const CheckCommandOptions &o) {
     options.keepImages = !o.diffDir.empty();
     const CheckResult result = checkScene(s.renderer, scenes[i], options);
     for (const MethodCheck &m : result.methods) {
-      std::printf("%s %s\n", o.scenes[i].c_str(), describe(m, options).c_str());
+      const bool known = hardCase && !m.passed() && hardCase->knownToFail(m.method);
+      std::printf("%s %s%s\n", o.scenes[i].c_str(), describe(m, options).c_str(),
+                  known ? fmt::format(" (known issue: {})", hardCase->knownIssue).c_str() : "");
       if (!m.passed() && !o.diffDir.empty())
         writeDiffImages(o.diffDir, std::filesystem::path(o.scenes[i]).stem().string(), m);
     }

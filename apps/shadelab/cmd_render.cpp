@@ -8,6 +8,7 @@
 
 #include "apps/shadelab/commands.h"
 #include "image/image_io.h"
+#include "render/features.h"
 #include "render/render_frame.h"
 #include "scene/scene_loader.h"
 
@@ -23,6 +24,7 @@ struct RenderOptions {
   bool linear = false;
   int frames = 0;
   int samples = 0; // 0: the scene's output.samples
+  bool explain = false;
   DeviceOptions device;
 };
 
@@ -57,6 +59,19 @@ struct Session {
     destroyContext(context);
   }
 };
+
+// --explain: what the scene uses, what a frame records, and every pipeline variant created.
+void explain(const Renderer &renderer, const SceneFeatures &features) {
+  std::printf("%s", describeFeatures(features).c_str());
+  const PipelineCache &cache = renderer.pipelineCache;
+  const std::string where = cache.file.empty() ? "pipeline cache not persisted"
+                            : cache.loaded     ? "cache loaded from " + cache.file.string()
+                                               : "new cache, saved to " + cache.file.string();
+  std::printf("pipelines created (%s):\n", where.c_str());
+  for (const PipelineCreation &pc : renderer.creations)
+    std::printf("  %-36s %8.2f ms  %s\n", pc.name.c_str(), pc.milliseconds,
+                pc.cacheHit ? "from the pipeline cache" : "compiled");
+}
 
 int runRender(const RenderOptions &o) {
   Result<Scene> loaded = loadSceneFile(o.scene);
@@ -131,6 +146,7 @@ int runRender(const RenderOptions &o) {
                   (unsigned long long)stats->computeInvocations,
                   (unsigned long long)stats->clippingPrimitives);
   }
+  if (o.explain) explain(s.renderer, deriveFeatures(scene, shading));
   const Result<void> written =
       floatOutput
           ? writeImage(o.output, readbackImage(s.target))
@@ -159,9 +175,11 @@ Command addRenderCommand(CLI::App &app) {
                 "8-bit outputs hold the clamped linear values, not sRGB-encoded");
   cmd->add_option("--frames", o->frames,
                   "render N more frames after the first and print GPU (timestamp) and CPU times "
-                  "per frame, and "
-                  "shader invocation counts")
+                  "per frame, and shader invocation counts")
       ->check(CLI::Range(0, 100000));
+  cmd->add_flag("--explain", o->explain,
+                "print the scene's features, the passes a frame records and every pipeline variant "
+                "created, with its creation time and whether it came from the pipeline cache");
   cmd->add_option(
          "--samples", o->samples,
          "MSAA samples per pixel (overrides output.samples); the device's supported counts "

@@ -149,6 +149,12 @@ struct HardCase {
   CheckOptions options;
   std::uint32_t catches = 0; // gpu::kNaive* bits whose variant must FAIL this case (the negative
                              // controls); the guarded pipelines must pass it
+  // The expected outcome: every pipeline passes, except these, which fail on lavapipe today for
+  // the reason given (a bug found and reported, docs/robustness.md "Found"). The test expects
+  // them to fail there until the fix lands, and then asks for the entry to be removed.
+  std::vector<ShadingMethod> knownFailures;
+  std::string knownIssue;
+  bool knownToFail(ShadingMethod m) const;
 };
 
 const std::vector<HardCase> &hardCases();

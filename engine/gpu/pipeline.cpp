@@ -1,5 +1,7 @@
 #include "gpu/pipeline.h"
 
+#include <chrono>
+
 #include "gpu/vk_check.h"
 #include "scene/mesh.h"
 
@@ -23,6 +25,26 @@ void fill(Specialization &s, const std::vector<SpecConstant> &constants) {
             .dataSize = s.data.size() * 4,
             .pData = s.data.data()};
 }
+struct Feedback {
+  VkPipelineCreationFeedback pipeline{};
+  VkPipelineCreationFeedbackCreateInfo info{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_CREATION_FEEDBACK_CREATE_INFO,
+      .pPipelineCreationFeedback = &pipeline};
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+
+  void report(PipelineFeedback *out) const {
+    if (!out) return;
+    const bool valid = pipeline.flags & VK_PIPELINE_CREATION_FEEDBACK_VALID_BIT;
+    out->milliseconds =
+        valid && pipeline.duration > 0
+            ? double(pipeline.duration) * 1e-6
+            : std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count();
+    out->cacheHit = valid && (pipeline.flags &
+                              VK_PIPELINE_CREATION_FEEDBACK_APPLICATION_PIPELINE_CACHE_HIT_BIT);
+  }
+};
+
 } // namespace
 
 VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout setLayout,
@@ -40,7 +62,7 @@ VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout
 }
 
 VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc,
-                                  VkPipelineCache cache) {
+                                  VkPipelineCache cache, PipelineFeedback *feedback) {
   Specialization spec;
   fill(spec, desc.specialization);
   const VkPipelineShaderStageCreateInfo stages[] = {
@@ -107,8 +129,10 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
       .sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
       .dynamicStateCount = 3,
       .pDynamicStates = dynamicStates};
+  Feedback fb;
   const VkPipelineRenderingCreateInfo rendering{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+      .pNext = &fb.info,
       .colorAttachmentCount = 1,
       .pColorAttachmentFormats = &desc.colorFormat,
       .depthAttachmentFormat = desc.depthFormat};
@@ -127,17 +151,20 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
                                           .layout = desc.layout};
   VkPipeline pipeline;
   VK_CHECK(vkCreateGraphicsPipelines(c.device, cache, 1, &info, nullptr, &pipeline));
+  fb.report(feedback);
   return pipeline;
 }
 
 VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader,
                                  VkPipelineLayout layout,
                                  const std::vector<SpecConstant> &specialization,
-                                 VkPipelineCache cache) {
+                                 VkPipelineCache cache, PipelineFeedback *feedback) {
   Specialization spec;
   fill(spec, specialization);
+  Feedback fb;
   const VkComputePipelineCreateInfo info{
       .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+      .pNext = &fb.info,
       .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
                 .stage = VK_SHADER_STAGE_COMPUTE_BIT,
                 .module = shader,
@@ -146,6 +173,7 @@ VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader,
       .layout = layout};
   VkPipeline pipeline;
   VK_CHECK(vkCreateComputePipelines(c.device, cache, 1, &info, nullptr, &pipeline));
+  fb.report(feedback);
   return pipeline;
 }
 

@@ -36,13 +36,19 @@ struct GraphicsPipelineDesc {
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
 };
 
+// What the driver reports about a creation (pipeline creation feedback, core in Vulkan 1.3).
+struct PipelineFeedback {
+  double milliseconds = 0; // the driver's own duration, or wall time where it gives none
+  bool cacheHit = false;   // created from the pipeline cache without compiling
+};
+
 VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDesc &desc,
-                                  VkPipelineCache cache);
+                                  VkPipelineCache cache, PipelineFeedback *feedback = nullptr);
 
 VkPipeline createComputePipeline(const GpuContext &c, VkShaderModule shader,
                                  VkPipelineLayout layout,
                                  const std::vector<SpecConstant> &specialization,
-                                 VkPipelineCache cache);
+                                 VkPipelineCache cache, PipelineFeedback *feedback = nullptr);
 
 VkPipelineLayout createPipelineLayout(const GpuContext &c, VkDescriptorSetLayout setLayout,
                                       std::uint32_t pushConstantBytes);

@@ -51,9 +51,6 @@ std::string variantName(const PipelineVariantKey &k, const char *suffix) {
                      k.samples > 1 ? fmt::format(" msaa{}", k.samples) : "");
 }
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 } // namespace
 
@@ -98,8 +95,7 @@ Result<Renderer> createRenderer(const GpuContext &c) {
   }
   r.setLayout = createDescriptorSetLayout(c, descriptorBindings());
   r.pipelineLayout = createPipelineLayout(c, r.setLayout, sizeof(gpu::GpuDrawConstants));
-  const VkPipelineCacheCreateInfo cacheInfo{.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
-  VK_CHECK(vkCreatePipelineCache(c.device, &cacheInfo, nullptr, &r.pipelineCache));
+  r.pipelineCache = createPipelineCache(c);
   r.samplers = createSamplerSet(c);
   r.frame = createFrameCommands(c);
   r.timestamps = createTimestampPool(c, 1);
@@ -118,7 +114,7 @@ void destroyRenderer(Renderer &r) {
   destroyTimestampPool(c, r.timestamps);
   destroyFrameCommands(c, r.frame);
   destroySamplerSet(c, r.samplers);
-  if (r.pipelineCache) vkDestroyPipelineCache(c.device, r.pipelineCache, nullptr);
+  destroyPipelineCache(c, r.pipelineCache); // saves it
   if (r.pipelineLayout) vkDestroyPipelineLayout(c.device, r.pipelineLayout, nullptr);
   if (r.setLayout) vkDestroyDescriptorSetLayout(c.device, r.setLayout, nullptr);
   r = Renderer{};
@@ -151,9 +147,9 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
     desc.fragmentShader = r.shaders.at("phong.frag");
     break;
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  VkPipeline p = createGraphicsPipeline(*r.context, desc, r.pipelineCache);
-  r.creations.push_back({variantName(key, ""), msSince(t0)});
+  PipelineFeedback fb;
+  VkPipeline p = createGraphicsPipeline(*r.context, desc, r.pipelineCache.cache, &fb);
+  r.creations.push_back({variantName(key, ""), fb.milliseconds, fb.cacheHit});
   r.graphicsPipelines[key] = p;
   return p;
 }
@@ -163,10 +159,10 @@ VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularM
   const PipelineVariantKey key{PipelineKind::Flat, lights, specular, VK_FORMAT_UNDEFINED, naive};
   if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end())
     return it->second;
-  const auto t0 = std::chrono::steady_clock::now();
+  PipelineFeedback fb;
   VkPipeline p = createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"),
-                                       r.pipelineLayout, specialization(key), r.pipelineCache);
-  r.creations.push_back({variantName(key, "-faces"), msSince(t0)});
+                                       r.pipelineLayout, specialization(key), r.pipelineCache.cache, &fb);
+  r.creations.push_back({variantName(key, "-faces"), fb.milliseconds, fb.cacheHit});
   r.flatComputePipelines[key] = p;
   return p;
 }

@@ -15,6 +15,7 @@
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/descriptors.h"
+#include "gpu/pipeline_cache.h"
 #include "gpu/samplers.h"
 #include "gpu/timestamps.h"
 #include "shading/pack.h"
@@ -48,13 +49,14 @@ struct PipelineVariantKey {
 struct PipelineCreation {
   std::string name; // e.g. "phong a1 d1 p2 s0 blinn"
   double milliseconds;
+  bool cacheHit; // the driver created it from the (on-disk) pipeline cache
 };
 
 struct Renderer {
   const GpuContext *context = nullptr;
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
-  VkPipelineCache pipelineCache = VK_NULL_HANDLE;
+  PipelineCache pipelineCache; // persisted on disk (gpu/pipeline_cache.h)
   std::map<std::string, VkShaderModule> shaders; // by file name, e.g. "phong.frag"
   std::map<PipelineVariantKey, VkPipeline> graphicsPipelines;
   std::map<PipelineVariantKey, VkPipeline> flatComputePipelines;

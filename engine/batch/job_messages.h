@@ -1,0 +1,28 @@
+#pragma once
+// Messages about a job file in the scene loader's form (docs/scene-format.md#errors), one line:
+//   FILE: FIELD.PATH: problem
+// and the bridge that lets the scene loader check the parts of a job that use the scene file's
+// schema (lights, camera, materials), with its messages re-based onto the job file.
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/result.h"
+#include "scene/scene.h"
+
+namespace sl {
+
+// "FILE: PATH: problem", or "FILE: problem" for an empty path; control characters escaped.
+Error fileError(const std::filesystem::path &file, std::string_view path, std::string_view problem);
+
+// "; did you mean 'x'?" when a candidate is within two edits of `name`, else "".
+std::string spellingHint(std::string_view name, std::span<const std::string_view> candidates);
+
+// Parses `fragment`, scene-file JSON whose one top-level field is `key` ("lights", "camera" or
+// "materials"), with the scene loader. A message about `key` (e.g. "lights[0].attenuation") is
+// re-based onto `path` in `file` (e.g. "jobs.json: jobs[1].lights[0].attenuation: ...").
+Result<Scene> parseSceneFragment(const std::string &fragment, std::string_view key,
+                                 const std::filesystem::path &file, std::string_view path);
+
+} // namespace sl

@@ -1,0 +1,38 @@
+#pragma once
+// What one batch job renders: its scene with the job's overrides applied and the camera of every
+// frame of its animation (docs/batch.md). Pure CPU work, done once per job before anything is
+// uploaded; the renderer then needs only Scene::camera changed per frame.
+#include <cstdint>
+#include <vector>
+
+#include "batch/job_file.h"
+#include "core/result.h"
+#include "scene/scene.h"
+
+namespace sl {
+
+struct JobScene {
+  Scene scene;                 // overrides applied (size, lights, materials, camera)
+  std::vector<Camera> cameras; // one per frame (BatchJob::frames); frame 0 of a turntable is
+                               // scene.camera itself
+};
+
+// Loads the job's scene and applies its overrides, in this order: size, lights (replace the
+// scene's), materials (the fields given replace those of the scene's material of that name),
+// camera (the fields given replace the scene's), then the animation. Fails with a one-line message
+// naming the file and field for: a scene that does not load; a glTF scene (import is not available
+// yet); samples > 1 (MSAA is not available yet); an override or camera-path camera that the scene
+// loader would reject.
+Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job);
+
+// The turntable camera at `frame`: position and up rotated about the axis through the target by
+// degrees·frame/frames (right-handed: counter-clockwise seen from the axis tip). Frame 0 returns
+// `base` unchanged, bit for bit.
+Camera turntableCamera(const Camera &base, const Turntable &turntable, std::uint32_t frame);
+
+// The camera at `frame` of `frames` on a path through `keys` (at least one): position, target,
+// up, fov_y, near and far interpolated linearly, frame f at key position f·(K−1)/(frames−1), so
+// the first frame is the first key and the last frame the last key.
+Camera cameraPathCamera(const std::vector<Camera> &keys, std::uint32_t frames, std::uint32_t frame);
+
+} // namespace sl

@@ -1,0 +1,51 @@
+#include "render/features.h"
+
+#include <fmt/format.h>
+
+namespace sl {
+
+SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> override) {
+  SceneFeatures f;
+  f.lights = countLights(scene);
+  for (const Light &l : scene.lights)
+    if ((l.type == LightType::Point || l.type == LightType::Spot) &&
+        !(l.attenuation == glm::vec3(1.0f, 0.0f, 0.0f)))
+      ++f.attenuatedLights;
+  for (const Object &o : scene.objects) {
+    ++f.objects[std::size_t(effectiveShading(scene, o, override))];
+    if (scene.materials.at(o.material).specularModel == SpecularModel::Blinn) ++f.blinnObjects;
+  }
+  f.samples = scene.output.samples;
+  return f;
+}
+
+std::vector<std::string> framePasses(const SceneFeatures &f) {
+  std::vector<std::string> passes;
+  if (f.objects[std::size_t(ShadingMethod::Flat)] > 0)
+    passes.push_back("flat-faces (compute: the model once per triangle of the flat objects)");
+  passes.push_back(f.samples > 1
+                       ? fmt::format("main (graphics, {} samples, resolved at the end)", f.samples)
+                       : std::string("main (graphics)"));
+  passes.push_back("readback (colour to host memory)");
+  return passes;
+}
+
+std::string describeFeatures(const SceneFeatures &f) {
+  const std::uint32_t total = f.objects[0] + f.objects[1] + f.objects[2];
+  std::string s;
+  s += fmt::format("lights: {} ambient, {} directional, {} point, {} spot ({} attenuated)\n",
+                   f.lights.ambient, f.lights.directional, f.lights.point, f.lights.spot,
+                   f.attenuatedLights);
+  s += fmt::format("objects: {} ({} flat, {} gouraud, {} phong; {} with Blinn specular)\n", total,
+                   f.objects[0], f.objects[1], f.objects[2], f.blinnObjects);
+  s += fmt::format("samples per pixel: {}\n", f.samples);
+  s += "light code: one loop per light type present, bounded by specialization constants; no code "
+       "for "
+       "absent types\n";
+  s += "not in this build: textures, shadows, environment maps, reflection and refraction\n";
+  s += "passes:\n";
+  for (const std::string &p : framePasses(f)) s += "  " + p + "\n";
+  return s;
+}
+
+} // namespace sl

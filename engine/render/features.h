@@ -1,0 +1,31 @@
+#pragma once
+// What a scene uses, derived once from the scene: the renderer records only the passes and creates
+// only the pipeline variants these features need (what a scene does not use costs nothing).
+// `shadelab render --explain` prints it.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "shading/pack.h"
+
+namespace sl {
+
+struct SceneFeatures {
+  LightCounts lights;
+  std::uint32_t attenuatedLights = 0;   // point and spot lights whose f is not constant 1
+  std::uint32_t objects[3] = {0, 0, 0}; // per ShadingMethod: flat, gouraud, phong
+  std::uint32_t blinnObjects = 0;       // objects whose material uses the Blinn specular model
+  std::uint32_t samples = 1;
+};
+
+SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> override = {});
+
+// The passes a frame records for these features, in order, e.g.
+// {"flat-faces (compute: the model once per triangle)", "main (graphics)", "readback"}.
+std::vector<std::string> framePasses(const SceneFeatures &features);
+
+// A multi-line, human-readable account: features, passes; for --explain.
+std::string describeFeatures(const SceneFeatures &features);
+
+} // namespace sl

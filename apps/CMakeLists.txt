@@ -5,7 +5,9 @@ add_executable(shadelab
   shadelab/cmd_reference.cpp
   shadelab/cmd_compare.cpp
   shadelab/cmd_check.cpp
-  shadelab/cmd_bench.cpp)
-target_link_libraries(shadelab PRIVATE shadelab_render shadelab_reference shadelab_bench shadelab_check CLI11::CLI11
+  shadelab/cmd_bench.cpp
+  shadelab/cmd_batch.cpp
+  shadelab/cmd_view.cpp)
+target_link_libraries(shadelab PRIVATE shadelab_render shadelab_reference shadelab_bench shadelab_check shadelab_batch shadelab_view CLI11::CLI11
                                        nlohmann_json::nlohmann_json)
 target_include_directories(shadelab PRIVATE ${PROJECT_SOURCE_DIR})

@@ -43,3 +43,37 @@ configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_bench.py ${CMAKE_BINARY_DIR}/b
 # reference; used by `shadelab check` and tests/test_hard_cases.cpp.
 add_library(shadelab_check STATIC check/checker.cpp)
 target_link_libraries(shadelab_check PUBLIC shadelab_render shadelab_reference)
+
+# Offscreen batch renders (docs/batch.md): job files, work items and shards, the run loop with
+# its encoder pool; used by `shadelab batch` and tests/test_batch.cpp.
+add_library(shadelab_batch STATIC
+  batch/job_file.cpp
+  batch/job_messages.cpp
+  batch/job_scene.cpp
+  batch/worker_pool.cpp
+  batch/batch_progress.cpp
+  batch/batch_runner.cpp)
+target_link_libraries(shadelab_batch PUBLIC shadelab_render Threads::Threads
+                                     PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO)
+
+# The interactive viewer (`shadelab view`, docs/viewer.md): GLFW window and swapchain, camera
+# controls, scripted input, and the Dear ImGui panel. Debian's libimgui-dev ships the core as a
+# static library and the platform backends as sources, which are compiled in here.
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+set(SHADELAB_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+add_library(shadelab_view STATIC
+  view/camera_control.cpp
+  view/input_script.cpp
+  view/window.cpp
+  view/swapchain.cpp
+  view/ui.cpp
+  view/viewer.cpp
+  ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+  ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+find_path(SHADELAB_IMGUI_BACKEND_HEADERS imgui_impl_vulkan.h PATH_SUFFIXES imgui/backends REQUIRED)
+target_include_directories(shadelab_view PRIVATE ${SHADELAB_IMGUI_BACKEND_HEADERS})
+target_link_libraries(shadelab_view PUBLIC shadelab_render PkgConfig::GLFW3 PRIVATE PkgConfig::IMGUI)
+# Third-party backend sources: not ours to warn about.
+set_source_files_properties(${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+  ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp PROPERTIES COMPILE_OPTIONS "-w")

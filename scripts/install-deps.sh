@@ -11,7 +11,7 @@ packages=(
   # shaders: glslangValidator (build-time compile), glslang as a library, spirv-val
   glslang-tools glslang-dev spirv-tools
   # maths, windowing, assets, images
-  libglm-dev libglfw3-dev libtinygltf-dev libopenimageio-dev openimageio-tools
+  libglm-dev libglfw3-dev libimgui-dev libtinygltf-dev libopenimageio-dev openimageio-tools
   # small libraries we use instead of writing our own
   nlohmann-json3-dev libcli11-dev libfmt-dev
   # tests and window tests

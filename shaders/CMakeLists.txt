@@ -9,4 +9,6 @@ shadelab_compile_shaders(TARGET shadelab_shaders
     gouraud.vert
     gouraud.frag
     phong.vert
-    phong.frag)
+    phong.frag
+    sky.vert
+    sky.frag)

@@ -16,5 +16,5 @@ void main() {
   uint face = obj.offsets.x + i;
   vec3 p = toWorldPoint(obj.model, vec3(faces[face].center));
   vec3 n = toWorldNormal(obj.normalMatrix, vec3(faces[face].normal));
-  faceColors[face] = vec4(shadeLights(push.material, p, n, vec3(frame.eye)), 1.0);
+  faceColors[face] = vec4(shadeSurface(push.material, p, n, vec3(frame.eye)), 1.0);
 }

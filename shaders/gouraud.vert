@@ -11,6 +11,6 @@ void main() {
   GpuObject obj = objects[push.object.x];
   vec3 p = toWorldPoint(obj.model, inPosition);
   vec3 n = toWorldNormal(obj.normalMatrix, inNormal);
-  vColor = shadeLights(push.material, p, n, vec3(frame.eye));
+  vColor = shadeSurface(push.material, p, n, vec3(frame.eye));
   gl_Position = frame.viewProj * vec4(p, 1.0);
 }

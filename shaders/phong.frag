@@ -10,5 +10,5 @@ layout(location = 0) out vec4 outColor;
 void main() {
   vec3 eye = vec3(frame.eye);
   vec3 n = fragmentNormal(vNormal, vPosition, eye);
-  outColor = vec4(shadeLights(push.material, vPosition, n, eye), 1.0);
+  outColor = vec4(shadeSurface(push.material, vPosition, n, eye), 1.0);
 }

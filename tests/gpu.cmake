@@ -28,3 +28,16 @@ shadelab_test(test_hard_cases LIBS shadelab_check
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_hard_cases.cpp)
 add_dependencies(test_hard_cases shadelab_shaders shadelab)
 target_compile_definitions(test_hard_cases PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+
+# Batch renders (docs/batch.md): the job file, work items and shards on the CPU, then
+# `shadelab batch` end to end (a broken job, --resume, shards, turntables, SIGINT).
+shadelab_test(test_batch LIBS shadelab_batch shadelab_image nlohmann_json::nlohmann_json
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_batch.cpp)
+target_compile_definitions(test_batch PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_batch shadelab)
+
+# The viewer (shadelab view): camera maths and scripts on the CPU, then the window under X11
+# (the test starts Xvfb itself when DISPLAY is unset).
+shadelab_test(test_view LIBS shadelab_view shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_view.cpp)
+target_compile_definitions(test_view PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_view shadelab)

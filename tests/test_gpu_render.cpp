@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "reference/exact_reference.h"
+#include "image/metrics.h"
 #include "render/features.h"
 #include "scene/primitives.h"
 #include "scene/scene_loader.h"
@@ -406,6 +407,88 @@ TEST_F(GpuTest, UnsupportedSampleCountListsTheSupportedOnes) {
   Result<void> bad = checkSampleCount(context, 128);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("supported: 1"), std::string::npos) << bad.error().message;
+}
+
+// --- environment: sky, reflection, refraction
+
+Scene environmentScene(float reflect, float refract, float ior, bool fresnel) {
+  Scene s = baseScene(96);
+  s.environment.enabled = true;
+  s.environment.zenith = {0.1f, 0.3f, 0.9f};
+  s.environment.horizon = {0.9f, 0.85f, 0.8f};
+  s.environment.ground = {0.3f, 0.2f, 0.1f};
+  Material &m = s.materials[0];
+  m.reflect = reflect;
+  m.refractAmount = refract;
+  m.ior = ior;
+  m.fresnel = fresnel;
+  s.objects.push_back(sphereObject(128, 64));
+  s.lights = {ambientLight(), light("directional")};
+  return s;
+}
+
+struct EnvironmentCase {
+  const char *name;
+  float reflect, refract, ior;
+  bool fresnel;
+  double rmseBound; // against the exact reference: total internal reflection switches colour at
+                    // the critical angle, a step that the tessellated normals place slightly off
+};
+
+class EnvironmentEffects : public GpuTest, public ::testing::WithParamInterface<EnvironmentCase> {};
+
+// Every pipeline against the raster reference (same header), and Phong against the exact
+// reference (exact normals, exact rays): the mirror and refraction directions are right.
+TEST_P(EnvironmentEffects, MatchReferencesAndStayFinite) {
+  const EnvironmentCase p = GetParam();
+  const Scene s = environmentScene(p.reflect, p.refract, p.ior, p.fresnel);
+  for (ShadingMethod m : kAllShadingMethods) {
+    SCOPED_TRACE(toString(m));
+    const ImageF gpu = render(s, {.shading = m});
+    for (const glm::vec4 &px : gpu.pixels) ASSERT_TRUE(std::isfinite(px.r + px.g + px.b + px.a));
+    expectMatchesReference(gpu, renderRasterReference(s, {.shading = m}), kTolerance, 0.01);
+    if (m == ShadingMethod::Phong) {
+      Result<ImageMetrics> e =
+          compareImages(gpu, renderExactReference(s).image, CompareMask::BothCovered);
+      ASSERT_TRUE(e.ok());
+      EXPECT_LT(e->rmse, p.rmseBound) << "Phong against the exact reference";
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sky, EnvironmentEffects,
+    ::testing::Values(EnvironmentCase{"mirror", 1.0f, 0.0f, 1.5f, false, 5e-3},
+                      EnvironmentCase{"fresnel_glass", 1.0f, 0.8f, 1.5f, true, 5e-3},
+                      EnvironmentCase{"total_internal_reflection", 0.0f, 1.0f, 0.6f, false, 3e-2}),
+    [](const auto &info) { return std::string(info.param.name); });
+
+TEST_F(GpuTest, SkyIsTheBackgroundAndOnlyWhereNothingIs) {
+  Scene s = environmentScene(0.0f, 0.0f, 1.5f, false);
+  const ImageF gpu = render(s);
+  const ImageF ref = renderExactReference(s).image;
+  double worst = 0;
+  for (std::size_t i = 0; i < gpu.pixels.size(); ++i)
+    if (gpu.pixels[i].a < 0.5f && ref.pixels[i].a < 0.5f)
+      worst = std::max(worst, double(glm::length(glm::vec3(gpu.pixels[i] - ref.pixels[i]))));
+  EXPECT_LT(worst, 1e-4) << "sky pixels differ from the exact ray's sky";
+  // A material without effects gets no environment code even in a scene with a sky.
+  for (const PipelineCreation &c : renderer.creations) {
+    if (c.name.rfind("sky", 0) != 0) {
+      EXPECT_EQ(c.name.find("environment"), std::string::npos) << c.name;
+    }
+  }
+}
+
+TEST_F(GpuTest, NoEnvironmentMeansNoSkyPipeline) {
+  Scene s = baseScene(32);
+  s.objects.push_back(sphereObject(8, 4));
+  s.materials[0].reflect = 1.0f; // ignored: the scene has no environment
+  render(s);
+  for (const PipelineCreation &c : renderer.creations) {
+    EXPECT_NE(c.name.rfind("sky", 0), 0u) << "a sky pipeline without an environment";
+    EXPECT_EQ(c.name.find("environment"), std::string::npos) << c.name;
+  }
 }
 
 // --- only what a scene uses: passes and pipeline variants

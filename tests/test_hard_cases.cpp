@@ -80,7 +80,8 @@ Ray pixelRay(const Scene &s, int x, int y) {
       projectionMatrix(s.camera, float(s.output.width) / s.output.height) * viewMatrix(s.camera)));
   const double ndcX = (x + 0.5) / s.output.width * 2.0 - 1.0;
   const double ndcY = (y + 0.5) / s.output.height * 2.0 - 1.0;
-  const glm::dvec4 n = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0), f = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+  const glm::dvec4 n = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0),
+                   f = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
   const glm::dvec3 a = glm::dvec3(n) / n.w, b = glm::dvec3(f) / f.w;
   return {a, glm::normalize(b - a)};
 }
@@ -104,8 +105,8 @@ TEST_P(HardCaseFile, PassesWithGuardedPipelines) {
       EXPECT_FALSE(m.passed()) << c.file << ": the known issue (" << c.knownIssue
                                << ") no longer reproduces; remove it from hardCases()";
     } else {
-      std::printf("%s: %s (known issue on lavapipe: %s)\n", c.file.c_str(),
-                  describe(m, o).c_str(), c.knownIssue.c_str());
+      std::printf("%s: %s (known issue on lavapipe: %s)\n", c.file.c_str(), describe(m, o).c_str(),
+                  c.knownIssue.c_str());
     }
   }
   if (!r.passed()) writeFailureImages(currentTestName(), r);
@@ -116,7 +117,8 @@ TEST_F(GpuTest, GouraudSteepInterpolationFailsOnlyByNegatives) {
   const HardCase &c = hardCase("gouraud_steep_interpolation.json");
   const CheckResult r = checkScene(renderer, loadHardScene(c.file), c.options);
   const MethodCheck &m = methodResult(r, ShadingMethod::Gouraud);
-  EXPECT_EQ(m.scan.nan + m.scan.inf + m.aboveBound + m.aboveTolerance, 0u) << describe(m, c.options);
+  EXPECT_EQ(m.scan.nan + m.scan.inf + m.aboveBound + m.aboveTolerance, 0u)
+      << describe(m, c.options);
   if (!m.passed()) {
     EXPECT_EQ(m.failures.size(), 1u) << describe(m, c.options);
     EXPECT_GT(m.scan.negative, 0u);
@@ -164,7 +166,8 @@ struct NegativeControlCase {
   std::uint32_t naive;
 };
 
-class NegativeControl : public GpuTest, public ::testing::WithParamInterface<NegativeControlCase> {};
+class NegativeControl : public GpuTest,
+                        public ::testing::WithParamInterface<NegativeControlCase> {};
 
 TEST_P(NegativeControl, NaiveVariantFails) {
   const HardCase &c = hardCase(GetParam().file);
@@ -180,8 +183,8 @@ TEST_P(NegativeControl, NaiveVariantFails) {
 std::vector<NegativeControlCase> negativeControlCases() {
   std::vector<NegativeControlCase> cases;
   for (const HardCase &c : hardCases())
-    for (std::uint32_t bit : {gpu::kNaiveUnguardedPow, gpu::kNaiveNoRenormalize,
-                              gpu::kNaiveNoDistanceClamp})
+    for (std::uint32_t bit :
+         {gpu::kNaiveUnguardedPow, gpu::kNaiveNoRenormalize, gpu::kNaiveNoDistanceClamp})
       if (c.catches & bit) cases.push_back({c.file, bit});
   return cases;
 }
@@ -236,7 +239,8 @@ TEST_F(GpuTest, NaivePowOfNegativeBaseIsNaNForEveryUniformAlpha) {
   o.keepImages = true;
   o.naive = gpu::kNaiveUnguardedPow;
   const ImageF img = checkScene(renderer, s, o).methods[0].gpu;
-  const ImageF ref = renderRasterReference(withSentinelBackground(s), {.shading = ShadingMethod::Phong});
+  const ImageF ref =
+      renderRasterReference(withSentinelBackground(s), {.shading = ShadingMethod::Phong});
   // Each plane fills a third of the image; the far half (top rows, z < -0.3) has r·o < 0.
   for (int plane = 0; plane < 3; ++plane) {
     std::size_t nan = 0, negativeBase = 0;
@@ -271,7 +275,8 @@ TEST_F(GpuTest, NaivePowOfNegativeBaseIsNaNForEveryUniformAlpha) {
 // back triangles share every vertex, and the averaged normal, which cancels, is stored as 0.
 std::vector<Mesh> zeroNormalMeshes(const Scene &s) {
   Mesh cone = buildMesh(s.objects[0].mesh);
-  for (std::uint32_t i = 0; i < s.objects[0].mesh.segments; ++i) cone.vertices[i].normal = glm::vec3(0);
+  for (std::uint32_t i = 0; i < s.objects[0].mesh.segments; ++i)
+    cone.vertices[i].normal = glm::vec3(0);
   Mesh sheet = buildMesh(s.objects[1].mesh);
   const std::size_t n = sheet.indices.size();
   for (std::size_t t = 0; t < n; t += 3) {
@@ -301,7 +306,8 @@ TEST_F(GpuTest, ZeroNormalsUseTheDocumentedFallbacks) {
       projectionMatrix(s.camera, float(s.output.width) / s.output.height) * viewMatrix(s.camera);
   const auto frame = std::make_unique<gpu::GpuFrame>(packFrame(sentinel, viewProj));
   const gpu::GpuMaterial material = packMaterial(s.materials[s.objects[1].material]);
-  const glm::vec3 ambientOnly = s.materials[s.objects[1].material].ambient * glm::vec3(frame->ambientSum);
+  const glm::vec3 ambientOnly =
+      s.materials[s.objects[1].material].ambient * glm::vec3(frame->ambientSum);
   const glm::vec3 eye = s.camera.position;
   const ImageF &phong = methodResult(r, ShadingMethod::Phong).gpu;
   const ImageF &gouraud = methodResult(r, ShadingMethod::Gouraud).gpu;
@@ -314,21 +320,21 @@ TEST_F(GpuTest, ZeroNormalsUseTheDocumentedFallbacks) {
       const glm::dvec3 p = ray.origin + t * ray.direction;
       const glm::dvec3 local = p - glm::dvec3(s.objects[1].transform.position);
       const double margin = 0.1;
-      if (!(t > 0) || std::abs(local.x) > 0.8 - margin || std::abs(local.z) > 0.8 - margin) continue;
+      if (!(t > 0) || std::abs(local.x) > 0.8 - margin || std::abs(local.z) > 0.8 - margin)
+        continue;
       ++checked;
       const glm::vec3 pf(p);
       const glm::vec3 expected =
           shading::shadeLights(material, pf, glm::normalize(eye - pf), eye, *frame);
       worstPhong = std::max(worstPhong, glm::length(glm::vec3(phong.at(x, y)) - expected));
-      worstGouraud =
-          std::max(worstGouraud, glm::length(glm::vec3(gouraud.at(x, y)) - ambientOnly));
+      worstGouraud = std::max(worstGouraud, glm::length(glm::vec3(gouraud.at(x, y)) - ambientOnly));
     }
   EXPECT_GT(checked, 300u);
   EXPECT_LT(worstPhong, 2e-3f) << "Phong sheet does not face the eye";
   EXPECT_LT(worstGouraud, 1e-6f) << "Gouraud sheet is not ambient-only";
 }
 
-// --- spot cutoff sweep -----------------------------------------------------------------------------
+// --- spot cutoff sweep ---------------------------------------------------------------------------
 
 TEST_F(GpuTest, SpotCutoffSweepIsMonotoneFiniteAndDocumented) {
   const Scene base = loadHardScene("spot_sweep.json");
@@ -342,8 +348,7 @@ TEST_F(GpuTest, SpotCutoffSweepIsMonotoneFiniteAndDocumented) {
     s.lights[1].exponent = exponent;
     s.lights[1].type = type;
     const CheckResult r = checkScene(renderer, s, o);
-    EXPECT_TRUE(r.passed()) << "cutoff " << cutoff << " exponent " << exponent
-                            << describeAll(r, o);
+    EXPECT_TRUE(r.passed()) << "cutoff " << cutoff << " exponent " << exponent << describeAll(r, o);
     return r;
   };
   std::vector<CheckResult> sweep;
@@ -400,7 +405,7 @@ TEST_F(GpuTest, SpotCutoffSweepIsMonotoneFiniteAndDocumented) {
   }
 }
 
-// --- non-uniform scale against the analytic ellipsoid ----------------------------------------------
+// --- non-uniform scale against the analytic ellipsoid --------------------------------------------
 
 TEST_F(GpuTest, NonUniformScaleMatchesAnalyticEllipsoidNormals) {
   const Scene s = loadHardScene("nonuniform_scale.json");
@@ -426,7 +431,8 @@ TEST_F(GpuTest, NonUniformScaleMatchesAnalyticEllipsoidNormals) {
   const Material &m = s.materials[obj.material];
   const glm::dvec3 ambient = glm::dvec3(m.ambient) * glm::dvec3(s.lights[0].ambient);
   auto shade = [&](const glm::dvec3 &n) {
-    return ambient + glm::dvec3(m.diffuse) * glm::dvec3(dir.diffuse) * std::max(glm::dot(n, l), 0.0);
+    return ambient +
+           glm::dvec3(m.diffuse) * glm::dvec3(dir.diffuse) * std::max(glm::dot(n, l), 0.0);
   };
   // Per pixel: the analytic hit (or none) and its value with the right and the wrong normal.
   const int w = int(s.output.width), h = int(s.output.height);
@@ -454,8 +460,8 @@ TEST_F(GpuTest, NonUniformScaleMatchesAnalyticEllipsoidNormals) {
       bool inside = true;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-          inside = inside && hit[std::size_t(y + dy) * w + x + dx] &&
-                   isCovered(img.at(x + dx, y + dy));
+          inside =
+              inside && hit[std::size_t(y + dy) * w + x + dx] && isCovered(img.at(x + dx, y + dy));
       if (!inside) continue;
       ++compared;
       const std::size_t i = std::size_t(y) * w + x;
@@ -473,7 +479,7 @@ TEST_F(GpuTest, NonUniformScaleMatchesAnalyticEllipsoidNormals) {
               compared, worstRight, worstWrong);
 }
 
-// --- mirrored transforms: the image is the flip of the unmirrored twin ------------------------------
+// --- mirrored transforms: the image is the flip of the unmirrored twin ---------------------------
 
 // The scene reflected in the plane x = 0: an object with scale (−sx, …) mirrored is the object
 // with scale (sx, …), rotation (θx, −θy, −θz) and position (−x, y, z) seen in the mirror.
@@ -527,8 +533,8 @@ TEST(Detector, FindsInjectedNaNAndInfBlocksExactly) {
     for (int x = 2; x < 5; ++x) img.at(x, y) = glm::vec4(nan, -nan, nan, 1.0f); // 3×2 block
   for (int y = 8; y < 10; ++y)
     for (int x = 10; x < 12; ++x) img.at(x, y) = glm::vec4(inf, -inf, 0.5f, 1.0f); // 2×2 block
-  img.at(15, 11) = glm::vec4(-0.25f, 0.5f, 0.5f, 1.0f);                          // one negative
-  img.at(0, 11) = glm::vec4(glm::vec3(kBackgroundSentinel), 0.0f);               // background
+  img.at(15, 11) = glm::vec4(-0.25f, 0.5f, 0.5f, 1.0f);                            // one negative
+  img.at(0, 11) = glm::vec4(glm::vec3(kBackgroundSentinel), 0.0f);                 // background
   const FloatScan s = scanImage(img);
   EXPECT_EQ(s.nan, 3u * 2u * 3u);
   EXPECT_EQ(s.inf, 2u * 2u * 2u);
@@ -585,7 +591,7 @@ TEST_F(GpuTest, EightBitTargetHidesTheNaNsAFloatTargetShows) {
   EXPECT_EQ(scanImage(u).nan + scanImage(u).inf, 0u);
 }
 
-// --- the analytic bound ---------------------------------------------------------------------------
+// --- the analytic bound --------------------------------------------------------------------------
 
 TEST(AnalyticBound, UsesTheShaderClampsAndTheDistanceToTheObjects) {
   Scene s;
@@ -617,7 +623,7 @@ TEST(AnalyticBound, UsesTheShaderClampsAndTheDistanceToTheObjects) {
   EXPECT_TRUE(std::isinf(analyticBound(s).r));
 }
 
-// --- load-time errors: what the renderers must never see --------------------------------------------
+// --- load-time errors: what the renderers must never see -----------------------------------------
 
 std::string loadError(const std::string &json) {
   Result<Scene> s = parseScene(json, "inline.json");
@@ -649,8 +655,7 @@ TEST(LoadTime, ZeroLengthOverflowingAndDegenerateValuesAreErrors) {
   EXPECT_NE(loadError(R"({"lights": [{"type": "spot", "cutoff": 180.001}]})"), "");
   EXPECT_NE(loadError(R"({"materials": {"m": {"shininess": -1}}})"), "");
   EXPECT_NE(loadError(R"({"objects": [{"mesh": {"type": "sphere"}, "scale": [1, 0, 1]}]})"), "");
-  EXPECT_NE(loadError(R"({"objects": [{"mesh": {"type": "sphere"}, "scale": [1, 1e-7, 1]}]})"),
-            "");
+  EXPECT_NE(loadError(R"({"objects": [{"mesh": {"type": "sphere"}, "scale": [1, 1e-7, 1]}]})"), "");
   // The extremes the hard cases use load.
   EXPECT_TRUE(parseScene(R"({"lights": [{"type": "spot", "direction": [1e-30, 0, 0],
                                           "cutoff": 180, "attenuation": [0, 0, 1]}],
@@ -659,7 +664,7 @@ TEST(LoadTime, ZeroLengthOverflowingAndDegenerateValuesAreErrors) {
                   .ok());
 }
 
-// --- randomised valid scenes -------------------------------------------------------------------------
+// --- randomised valid scenes ---------------------------------------------------------------------
 
 // Builds scene text (so that every scene is valid by the loader's own rules, and loads through it)
 // with random lights of every type, including degenerate positions (on a surface, at the camera,
@@ -679,31 +684,38 @@ public:
     for (int i = 0; i < objectCount; ++i) objects.push_back(object(scale, surfacePoints, centres));
     std::vector<std::string> lights = {
         fmt::format(R"({{"type": "ambient", "ambient": {}}})", colour())};
-    lights.push_back(fmt::format(R"({{"type": "directional", "direction": {}, "diffuse": {}, "specular": {}}})",
-                                 vec(randomDirection(90.0)), colour(), colour()));
+    lights.push_back(
+        fmt::format(R"({{"type": "directional", "direction": {}, "diffuse": {}, "specular": {}}})",
+                    vec(randomDirection(90.0)), colour(), colour()));
     for (const char *type : {"point", "point", "spot", "spot"}) {
       glm::dvec3 p = randomDirection(90.0) * (uniform(0.5, 3.0) * scale);
       const double where = uniform(0.0, 1.0);
-      if (where < 0.25) p = surfacePoints[std::size_t(uniform(0.0, double(surfacePoints.size())))];
-      else if (where < 0.35) p = eye;
-      else if (where < 0.45) p = centres[0];
-      std::string l = fmt::format(R"({{"type": "{}", "position": {}, "diffuse": {}, "specular": {}, "ambient": {}, "attenuation": {})",
-                                  type, vec(p), colour(), colour(), colour(0.2), attenuation(scale));
+      if (where < 0.25)
+        p = surfacePoints[std::size_t(uniform(0.0, double(surfacePoints.size())))];
+      else if (where < 0.35)
+        p = eye;
+      else if (where < 0.45)
+        p = centres[0];
+      std::string l =
+          fmt::format(R"({{"type": "{}", "position": {}, "diffuse": {}, "specular": {}, )"
+                      R"("ambient": {}, "attenuation": {})",
+                      type, vec(p), colour(), colour(), colour(0.2), attenuation(scale));
       if (std::string(type) == "spot") {
         const double cutoffs[] = {0, 0.01, 10, 45, 89.9, 90, 120, 180, uniform(0.0, 180.0)};
         const double exponents[] = {0, 0, 1, 2.5, 64};
-        l += fmt::format(R"(, "direction": {}, "cutoff": {}, "exponent": {})", vec(randomDirection(90.0)),
-                         pick(cutoffs), pick(exponents));
+        l += fmt::format(R"(, "direction": {}, "cutoff": {}, "exponent": {})",
+                         vec(randomDirection(90.0)), pick(cutoffs), pick(exponents));
       }
       lights.push_back(l + "}");
     }
     const char *methods[] = {"flat", "gouraud", "phong"};
-    return fmt::format(R"({{"camera": {{"position": {}, "target": [0, 0, 0], "fov_y": {}, "near": {}, "far": {}}},
+    return fmt::format(
+        R"({{"camera": {{"position": {}, "target": [0, 0, 0], "fov_y": {}, "near": {}, "far": {}}},
  "output": {{"width": {}, "height": {}, "shading": "{}"}},
  "lights": [{}],
  "objects": [{}]}})",
-                       vec(eye), uniform(20.0, 90.0), num(0.01 * scale), num(100.0 * scale), size,
-                       size, pick(methods), fmt::join(lights, ",\n  "), fmt::join(objects, ",\n  "));
+        vec(eye), uniform(20.0, 90.0), num(0.01 * scale), num(100.0 * scale), size, size,
+        pick(methods), fmt::join(lights, ",\n  "), fmt::join(objects, ",\n  "));
   }
 
 private:
@@ -717,7 +729,8 @@ private:
   }
   // A unit vector at most maxElevation degrees from the horizontal plane.
   glm::dvec3 randomDirection(double maxElevation) {
-    const double az = uniform(0.0, 2 * M_PI), el = glm::radians(uniform(-maxElevation, maxElevation));
+    const double az = uniform(0.0, 2 * M_PI),
+                 el = glm::radians(uniform(-maxElevation, maxElevation));
     return {std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az)};
   }
   std::string colour(double max = 1.0) {
@@ -726,46 +739,62 @@ private:
   }
   std::string attenuation(double scale) {
     switch (int(uniform(0.0, 5.0))) {
-    case 0: return "[1, 0, 0]";
-    case 1: return "[0, 0, 1]"; // 1/d²: singular at the light
-    case 2: return vec({0.0, 1.0 / scale, 0.0});
-    case 3: return vec({1.0, 0.0, 1.0 / (scale * scale)});
-    default: return vec({uniform(0.0, 1.0), 0.0, uniform(0.01, 1.0) / (scale * scale)});
+    case 0:
+      return "[1, 0, 0]";
+    case 1:
+      return "[0, 0, 1]"; // 1/d²: singular at the light
+    case 2:
+      return vec({0.0, 1.0 / scale, 0.0});
+    case 3:
+      return vec({1.0, 0.0, 1.0 / (scale * scale)});
+    default:
+      return vec({uniform(0.0, 1.0), 0.0, uniform(0.01, 1.0) / (scale * scale)});
     }
   }
   std::string material() {
     const double shininess[] = {0, 1e-4, 1, 2.6, 32, 128, 1e4};
     const char *models[] = {"phong", "blinn"};
-    return fmt::format(R"({{"ambient": {}, "diffuse": {}, "specular": {}, "shininess": {}, "specular_model": "{}"}})",
+    return fmt::format(R"({{"ambient": {}, "diffuse": {}, "specular": {}, "shininess": {}, )"
+                       R"("specular_model": "{}"}})",
                        colour(), colour(), colour(), pick(shininess), pick(models));
   }
   static double clampScale(double v) {
-    const double m = std::clamp(std::abs(v), kMinScaleMagnitude * 1.001, kMaxScaleMagnitude * 0.999);
+    const double m =
+        std::clamp(std::abs(v), kMinScaleMagnitude * 1.001, kMaxScaleMagnitude * 0.999);
     return v < 0 ? -m : m;
   }
-  std::string object(double scale, std::vector<glm::dvec3> &surface, std::vector<glm::dvec3> &centres) {
+  std::string object(double scale, std::vector<glm::dvec3> &surface,
+                     std::vector<glm::dvec3> &centres) {
     const char *types[] = {"sphere", "icosphere", "plane", "cube", "cylinder", "cone", "torus"};
     const std::string type = pick(types);
     const auto seg = [&] { return 3 + int(uniform(0.0, 22.0)); };
     std::string mesh;
     MeshDesc desc;
     if (type == "sphere") {
-      desc = {.type = MeshType::Sphere, .segments = std::uint32_t(seg()), .rings = std::uint32_t(2 + int(uniform(0.0, 10.0)))};
+      desc = {.type = MeshType::Sphere,
+              .segments = std::uint32_t(seg()),
+              .rings = std::uint32_t(2 + int(uniform(0.0, 10.0)))};
       mesh = fmt::format(R"("segments": {}, "rings": {})", desc.segments, desc.rings);
     } else if (type == "icosphere") {
       desc = {.type = MeshType::Icosphere, .subdivisions = std::uint32_t(uniform(0.0, 3.0))};
       mesh = fmt::format(R"("subdivisions": {})", desc.subdivisions);
     } else if (type == "plane") {
-      desc = {.type = MeshType::Plane, .planeSubdivisions = {1u + std::uint32_t(uniform(0.0, 4.0)), 1u}};
+      desc = {.type = MeshType::Plane,
+              .planeSubdivisions = {1u + std::uint32_t(uniform(0.0, 4.0)), 1u}};
       mesh = fmt::format(R"("subdivisions": [{}, 1])", desc.planeSubdivisions.x);
     } else if (type == "cube") {
       desc = {.type = MeshType::Cube};
     } else if (type == "cylinder" || type == "cone") {
-      desc = {.type = type == "cone" ? MeshType::Cone : MeshType::Cylinder, .segments = std::uint32_t(seg())};
+      desc = {.type = type == "cone" ? MeshType::Cone : MeshType::Cylinder,
+              .segments = std::uint32_t(seg())};
       mesh = fmt::format(R"("segments": {})", desc.segments);
     } else {
-      desc = {.type = MeshType::Torus, .tube = float(uniform(0.01, 0.5)), .segments = std::uint32_t(seg()), .rings = std::uint32_t(3 + int(uniform(0.0, 8.0)))};
-      mesh = fmt::format(R"("tube": {}, "segments": {}, "rings": {})", num(desc.tube), desc.segments, desc.rings);
+      desc = {.type = MeshType::Torus,
+              .tube = float(uniform(0.01, 0.5)),
+              .segments = std::uint32_t(seg()),
+              .rings = std::uint32_t(3 + int(uniform(0.0, 8.0)))};
+      mesh = fmt::format(R"("tube": {}, "segments": {}, "rings": {})", num(desc.tube),
+                         desc.segments, desc.rings);
     }
     Transform t;
     glm::dvec3 s;
@@ -785,16 +814,19 @@ private:
       surface.push_back(glm::dvec3(model * glm::dvec4(glm::dvec3(v.position), 1.0)));
     }
     centres.push_back(glm::dvec3(t.position));
-    return fmt::format(R"({{"mesh": {{"type": "{}"{}}}, "material": {}, "position": {}, "rotation": {}, "scale": {}}})",
-                       type, mesh.empty() ? "" : ", " + mesh, material(), vec(glm::dvec3(t.position)),
-                       vec(glm::dvec3(t.rotationDegrees)), vec(s));
+    return fmt::format(
+        R"({{"mesh": {{"type": "{}"{}}}, "material": {}, "position": {}, "rotation": {}, )"
+        R"("scale": {}}})",
+        type, mesh.empty() ? "" : ", " + mesh, material(), vec(glm::dvec3(t.position)),
+        vec(glm::dvec3(t.rotationDegrees)), vec(s));
   }
 
   std::mt19937 rng_;
 };
 
 std::uint32_t fuzzSeed() {
-  if (const char *env = std::getenv("SHADELAB_FUZZ_SEED")) return std::uint32_t(std::strtoul(env, nullptr, 0));
+  if (const char *env = std::getenv("SHADELAB_FUZZ_SEED"))
+    return std::uint32_t(std::strtoul(env, nullptr, 0));
   return 20240611u;
 }
 
@@ -847,7 +879,7 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
   if (failures) std::printf("rerun with SHADELAB_FUZZ_SEED=%u\n", seed);
 }
 
-// --- the command ------------------------------------------------------------------------------------
+// --- the command ---------------------------------------------------------------------------------
 
 struct CliRun {
   int status;
@@ -859,7 +891,8 @@ CliRun shadelab(const std::string &args) {
   std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
   CliRun r{-1, ""};
   std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get())) r.output.append(buf.data(), n);
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
+    r.output.append(buf.data(), n);
   const int raw = pclose(pipe.release());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
   return r;
@@ -872,7 +905,8 @@ std::size_t countOf(const std::string &s, const std::string &what) {
 }
 
 TEST(CheckCommand, OneLinePerScenePerPipelineAndTheExitStatus) {
-  const std::string a = hardScenePath("light_behind.json"), b = hardScenePath("renormalisation.json");
+  const std::string a = hardScenePath("light_behind.json"),
+                    b = hardScenePath("renormalisation.json");
   const CliRun ok = shadelab("check " + a + " " + b);
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(countOf(ok.output, " PASS "), 6u) << ok.output;

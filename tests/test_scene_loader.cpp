@@ -536,3 +536,44 @@ TEST(SceneLoaderSamples, NotAPowerOfTwoOrOutOfRangeIsAnError) {
 
 } // namespace
 } // namespace sl
+
+namespace sl {
+namespace {
+
+TEST(SceneLoaderEnvironment, SkyAndMaterialEffectsParse) {
+  Result<Scene> s = parseScene(R"({
+    "environment": { "type": "sky", "zenith": [0, 0, 1] },
+    "materials": { "glass": { "reflect": 0.5, "fresnel": true, "refract": { "ior": 1.33, "amount": 0.7 } } }
+  })",
+                               "e.json");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_TRUE(s->environment.enabled);
+  EXPECT_EQ(s->environment.zenith, glm::vec3(0, 0, 1));
+  const Material &m = s->materials.at(0);
+  EXPECT_FLOAT_EQ(m.reflect, 0.5f);
+  EXPECT_FLOAT_EQ(m.refractAmount, 0.7f);
+  EXPECT_FLOAT_EQ(m.ior, 1.33f);
+  EXPECT_TRUE(m.fresnel);
+  Result<Scene> none = parseScene("{}", "n.json");
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->environment.enabled);
+}
+
+TEST(SceneLoaderEnvironment, BadValuesNameTheField) {
+  const std::pair<const char *, const char *> cases[] = {
+      {R"({ "environment": { "zenith": [0, 0, 1] } })", "environment: needs \"type\""},
+      {R"({ "environment": { "type": "cubemap" } })", "environment.type: must be \"sky\""},
+      {R"({ "materials": { "m": { "reflect": 1.5 } } })", "materials.m.reflect: must be ≤ 1"},
+      {R"({ "materials": { "m": { "refract": { "ior": 0 } } } })", "materials.m.refract.ior: must be > 0"},
+      {R"({ "materials": { "m": { "refract": { "iior": 1 } } } })", "materials.m.refract"},
+      {R"({ "materials": { "m": { "fresnel": 1 } } })", "materials.m.fresnel: must be true or false"}};
+  for (auto [text, expected] : cases) {
+    Result<Scene> s = parseScene(text, "bad.json");
+    ASSERT_FALSE(s.ok()) << text;
+    EXPECT_NE(s.error().message.find(std::string("bad.json: ") + expected), std::string::npos)
+        << s.error().message;
+  }
+}
+
+} // namespace
+} // namespace sl

@@ -24,6 +24,8 @@ Command addReferenceCommand(CLI::App &app); // cmd_reference.cpp: the exact CPU 
 Command addCompareCommand(CLI::App &app);   // cmd_compare.cpp: image metrics and heat-map
 Command addCheckCommand(CLI::App &app);     // cmd_check.cpp: the numerical hard-case checker
 Command addBenchCommand(CLI::App &app);     // cmd_bench.cpp: the accuracy-vs-time benchmark
+Command addViewCommand(CLI::App &app);      // cmd_view.cpp: the interactive window
+Command addBatchCommand(CLI::App &app);     // cmd_batch.cpp: many renders from a job file
 
 // Prints "shadelab: error: MESSAGE" and returns the failure exit status.
 int fail(const std::string &message);

@@ -45,6 +45,8 @@ int main(int argc, char **argv) {
   add(sl::app::addCompareCommand);
   add(sl::app::addCheckCommand);
   add(sl::app::addBenchCommand);
+  add(sl::app::addViewCommand);
+  add(sl::app::addBatchCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

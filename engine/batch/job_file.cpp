@@ -363,7 +363,12 @@ BatchJob readJob(const Node &n, std::uint32_t index, const JobFile &file,
   job.output = parsePattern(*output);
   if (auto f = member(n, "shading")) job.shadings = readShadings(*f);
   if (auto f = member(n, "size")) job.size = readSize(*f);
-  if (auto f = member(n, "samples")) job.samples = readIntegerIn(*f, 1, 64);
+  if (auto f = member(n, "samples")) {
+    job.samples = readIntegerIn(*f, 1, 64);
+    // Which powers of two a device offers is checked when the job starts.
+    if ((*job.samples & (*job.samples - 1)) != 0)
+      fail(f->path, fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", *job.samples));
+  }
   if (auto f = member(n, "linear")) job.linear = readBool(*f);
   if (auto f = member(n, "camera")) job.cameraOverride = readCameraFields(*f);
   if (auto f = member(n, "materials")) job.materialsOverride = readMaterialOverrides(*f);

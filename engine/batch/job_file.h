@@ -66,7 +66,7 @@ struct BatchJob {
   OutputPattern output;         // relative patterns resolve against the output root
   std::vector<JobShading> shadings{std::nullopt};
   std::optional<glm::uvec2> size; // overrides the scene's output size
-  std::uint32_t samples = 1;      // MSAA is not available yet: a job asking for more fails
+  std::optional<std::uint32_t> samples; // MSAA samples; overrides the scene's output.samples
   bool linear = false;            // 8-bit outputs hold clamped linear values, not sRGB
   std::optional<Turntable> turntable;
   std::vector<CameraKey> cameraPath; // empty: no camera path

@@ -37,7 +37,8 @@ Json materialJson(const Material &m) {
 
 // `base` with the fields of the JSON object `fields` replaced.
 Json merged(Json base, const std::string &fields) {
-  for (const auto &[key, value] : Json::parse(fields).items()) base[key] = value;
+  const Json replacement = Json::parse(fields); // named: items() of a temporary would dangle
+  for (const auto &[key, value] : replacement.items()) base[key] = value;
   return base;
 }
 
@@ -49,7 +50,8 @@ Result<Camera> readCamera(const Json &camera, const fs::path &file, std::string_
 
 Result<void> applyMaterials(Scene &scene, const BatchJob &job, const fs::path &file) {
   const std::string path = job.fieldPath + ".materials";
-  for (const auto &[name, fields] : Json::parse(job.materialsOverride).items()) {
+  const Json overrides = Json::parse(job.materialsOverride);
+  for (const auto &[name, fields] : overrides.items()) {
     auto it = std::find_if(scene.materials.begin(), scene.materials.end(),
                            [&](const Material &m) { return m.name == name; });
     if (it == scene.materials.end()) {
@@ -136,10 +138,6 @@ Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job) {
   if (isGltf(job.scene))
     return fileError(file.path, job.fieldPath + ".scene",
                      fmt::format("glTF import is not available yet: {}", job.scene.string()));
-  if (job.samples != 1)
-    return fileError(file.path, job.fieldPath + ".samples",
-                     fmt::format("MSAA is not available yet (1 sample per pixel only), got {}",
-                                 job.samples));
   Result<Scene> loaded = loadSceneFile(job.scene);
   if (!loaded) return loaded.error();
   JobScene js{std::move(*loaded), {}};
@@ -148,6 +146,7 @@ Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job) {
     scene.output.width = job.size->x;
     scene.output.height = job.size->y;
   }
+  if (job.samples) scene.output.samples = *job.samples;
   if (job.lights) scene.lights = *job.lights;
   if (!job.materialsOverride.empty())
     if (Result<void> ok = applyMaterials(scene, job, file.path); !ok) return ok.error();

@@ -17,12 +17,12 @@ struct JobScene {
                                // scene.camera itself
 };
 
-// Loads the job's scene and applies its overrides, in this order: size, lights (replace the
-// scene's), materials (the fields given replace those of the scene's material of that name),
-// camera (the fields given replace the scene's), then the animation. Fails with a one-line message
-// naming the file and field for: a scene that does not load; a glTF scene (import is not available
-// yet); samples > 1 (MSAA is not available yet); an override or camera-path camera that the scene
-// loader would reject.
+// Loads the job's scene and applies its overrides, in this order: size and samples, lights
+// (replace the scene's), materials (the fields given replace those of the scene's material of that
+// name), camera (the fields given replace the scene's), then the animation. Fails with a one-line
+// message naming the file and field for: a scene that does not load; a glTF scene (import is not
+// available yet); an override or camera-path camera that the scene loader would reject. Whether
+// the device supports the sample count is for the caller to check.
 Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job);
 
 // The turntable camera at `frame`: position and up rotated about the axis through the target by

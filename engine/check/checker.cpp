@@ -26,8 +26,8 @@ const double kMinDenominator = double(shading::kMinAttenuationDenominator);
 // Slack of the bound for float rounding (sums, interpolation, inversesqrt) and for pow, whose
 // Vulkan precision is about 3.3e-7·α relative near a base of 1 (pow is exp2(α·log2(b)) with
 // log2 allowed an absolute error of 2^-21). The pow slack is capped at 1 %: beyond α ≈ 2.5e4 the
-// precision rules would let pow(b ≤ 1, α) overshoot 1 by any amount (Inf for α > 2.7e8), and
-// that is a robustness hole the checker should report, not excuse (docs/robustness.md).
+// precision rules let pow(b ≤ 1, α) overshoot 1 by more (2× at α ≈ 2e6, Inf beyond 2.7e8), and
+// that is a robustness hole the checker should report, not excuse (docs/robustness.md, "Found").
 constexpr double kBoundRelativeSlack = 1e-4;
 constexpr double kBoundAbsoluteSlack = 1e-6;
 constexpr double kPowSlackPerShininess = 4e-7;
@@ -39,8 +39,9 @@ constexpr double kMaxPowSlack = 0.01;
 // this fraction of a pixel times the largest difference to a neighbour in the reference.
 constexpr float kShiftAllowancePixels = 1.0f / 64.0f;
 
-// max over r, g, b of |gpu − ref| / max(1, |ref|), after allowing `slope` × the shift allowance.
-float pixelError(const glm::vec3 &gpu, const glm::vec3 &ref, const glm::vec3 &slope = glm::vec3(0)) {
+// max over r, g, b of max(0, |gpu − ref| − slope × the shift allowance) / max(1, |ref|).
+float pixelError(const glm::vec3 &gpu, const glm::vec3 &ref,
+                 const glm::vec3 &slope = glm::vec3(0)) {
   float e = 0.0f;
   for (int c = 0; c < 3; ++c) {
     if (isNonFinite(gpu[c]) || isNonFinite(ref[c])) return std::numeric_limits<float>::infinity();
@@ -192,9 +193,7 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
     }
   if (largest) m.maxValue = largest->error;
   if (ref) compareWithReference(scene, gpu, *ref, o, m);
-  // The pixel to look at: the first non-finite one, else the most negative, else the most over
-  // the bound, else the
-  // largest comparison error, else the largest value.
+  // The pixel to look at (MethodCheck::worst).
   if (m.scan.firstNonFinite) {
     const glm::uvec2 q = *m.scan.firstNonFinite;
     m.worst = PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
@@ -202,8 +201,9 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
                           std::numeric_limits<float>::infinity()};
   } else if (m.scan.mostNegativePixel) {
     const glm::uvec2 q = *m.scan.mostNegativePixel;
-    m.worst = PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
-                          ref ? glm::vec3(ref->at(q.x, q.y)) : glm::vec3(0.0f), m.scan.mostNegative};
+    m.worst =
+        PixelSample{q, glm::vec3(gpu.at(q.x, q.y)),
+                    ref ? glm::vec3(ref->at(q.x, q.y)) : glm::vec3(0.0f), m.scan.mostNegative};
   } else if (overBound) {
     m.worst = overBound;
     if (ref) m.worst->reference = glm::vec3(ref->at(overBound->pixel.x, overBound->pixel.y));
@@ -215,32 +215,33 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
   if (m.scan.nan || m.scan.inf)
     m.failures.push_back(fmt::format("{} NaN and {} Inf channels", m.scan.nan, m.scan.inf));
   if (m.scan.negative)
-    m.failures.push_back(fmt::format("{} negative channels (down to {:.3g})", m.scan.negative,
-                                     m.scan.mostNegative));
+    m.failures.push_back(
+        fmt::format("{} negative channels (down to {:.3g})", m.scan.negative, m.scan.mostNegative));
   if (isNonFinite(bound.r) || isNonFinite(bound.g) || isNonFinite(bound.b))
     m.failures.push_back("the analytic bound overflows a float (intensity × attenuation)");
-  if (m.aboveBound)
-    m.failures.push_back(fmt::format("{} pixels above the bound", m.aboveBound));
+  if (m.aboveBound) m.failures.push_back(fmt::format("{} pixels above the bound", m.aboveBound));
   if (m.notExact)
     m.failures.push_back(fmt::format("{} pixels differ from the exact value {}", m.notExact,
                                      o.exactValue.value_or(0.0f)));
   if (m.compared) {
     const auto allowed = std::size_t(o.allowedMismatchFraction * double(m.comparedPixels));
     if (m.aboveTolerance > allowed)
-      m.failures.push_back(fmt::format("{} pixels above tolerance (allowed {})", m.aboveTolerance,
-                                       allowed));
+      m.failures.push_back(
+          fmt::format("{} pixels above tolerance (allowed {})", m.aboveTolerance, allowed));
     const std::size_t covered =
         std::count_if(ref->pixels.begin(), ref->pixels.end(), [](auto p) { return isCovered(p); });
     const std::size_t allowedCoverage =
         std::max<std::size_t>(8, std::size_t(o.allowedCoverageFraction * double(covered)));
     if (m.coverageDiff > allowedCoverage)
-      m.failures.push_back(fmt::format("coverage differs at {} pixels (allowed {})",
-                                       m.coverageDiff, allowedCoverage));
+      m.failures.push_back(fmt::format("coverage differs at {} pixels (allowed {})", m.coverageDiff,
+                                       allowedCoverage));
   }
   return m;
 }
 
-std::string formatVec(const glm::vec3 &v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.r, v.g, v.b); }
+std::string formatVec(const glm::vec3 &v) {
+  return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.r, v.g, v.b);
+}
 
 } // namespace
 
@@ -304,6 +305,7 @@ glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes) {
 Scene withSentinelBackground(const Scene &scene) {
   Scene s = scene;
   s.output.background = glm::vec3(kBackgroundSentinel);
+  s.output.samples = 1; // resolving would blend the sentinel into edge pixels
   return s;
 }
 
@@ -313,8 +315,8 @@ CheckResult checkScene(Renderer &renderer, const Scene &original, const CheckOpt
   const glm::vec3 bound = analyticBound(scene, o.meshes);
   const bool compare = o.compare && !o.meshes;
   GpuScene gpuScene = uploadScene(renderer, scene, o.meshes);
-  OffscreenTarget target = createOffscreenTarget(
-      context, {scene.output.width, scene.output.height}, ColorFormat::Float32);
+  OffscreenTarget target = createOffscreenTarget(context, {scene.output.width, scene.output.height},
+                                                 ColorFormat::Float32, 1);
   CheckResult result;
   for (ShadingMethod method : o.methods) {
     renderFrame(renderer, gpuScene, scene, target, {.shading = method, .naive = o.naive});
@@ -354,11 +356,11 @@ std::string describe(const MethodCheck &m, const CheckOptions &o) {
   return line;
 }
 
-// ---- the hard-case table -------------------------------------------------------------------------
+// ---- the hard-case table ------------------------------------------------------------------------
 // One entry per file in tests/hard/ (docs/robustness.md lists what each probes and why these
 // tolerances). The default tolerance, 2e-3, is what tests/test_gpu_render.cpp uses: GPU and CPU
-// run the same float formulas, and differ by FMA contraction, pow/inversesqrt approximations
-// and barycentric rounding.
+// run the same float formulas, and differ by FMA contraction, pow/inversesqrt approximations and
+// barycentric rounding.
 
 namespace {
 
@@ -373,8 +375,8 @@ std::vector<HardCase> makeHardCases() {
   auto add = [&](std::string file, std::string probes, CheckOptions o, std::uint32_t catches = 0) {
     cases.push_back({std::move(file), std::move(probes), std::move(o), catches});
   };
-  add("negative_pow_base.json", "pow of a negative base: r·o < 0 on half of each plane", caseOptions(2e-3f),
-      gpu::kNaiveUnguardedPow);
+  add("negative_pow_base.json", "pow of a negative base: r·o < 0 on half of each plane",
+      caseOptions(2e-3f), gpu::kNaiveUnguardedPow);
   {
     CheckOptions o = caseOptions(2e-3f);
     o.stepMask = 0.25f; // α ≤ 1e-4: the specular term jumps by ks·Is = 1 at r·o = 0
@@ -388,7 +390,8 @@ std::vector<HardCase> makeHardCases() {
     add("light_behind.json", "light behind: ks = 1, kd = ka = 0, every visible pixel exactly 0", o,
         gpu::kNaiveUnguardedPow);
   }
-  add("zero_normals.json", "cone apex and sheet (the test swaps in zero-normal meshes)", caseOptions(2e-3f));
+  add("zero_normals.json", "cone apex and sheet (the test swaps in zero-normal meshes)",
+      caseOptions(2e-3f));
   add("renormalisation.json", "8-segment sphere, α = 64: the interpolated normal renormalised",
       caseOptions(2e-3f), gpu::kNaiveNoRenormalize);
   {

@@ -17,9 +17,9 @@
 // gradients (a terminator at Id = 1e4) by far more than any tolerance on the value. NaN counts
 // as an infinite error.
 //
-// Per-case settings (tolerance, pipelines, masks, which negative control a case is for) live in
-// the table of hardCases(), keyed by the scene's file name: the scene loader rejects unknown
-// top-level keys, so they cannot live in the scene file itself.
+// Per-case settings (tolerance, pipelines, masks, which negative controls a case is for, known
+// failures) live in the table of hardCases(), keyed by the scene's file name: the scene loader
+// rejects unknown top-level keys, so they cannot live in the scene file itself.
 #include <bit>
 #include <cstdint>
 #include <optional>
@@ -40,8 +40,7 @@ namespace sl {
 inline constexpr float kBackgroundSentinel = -1234.5f;
 
 struct CheckOptions {
-  std::vector<ShadingMethod> methods{std::begin(kAllShadingMethods),
-                                     std::end(kAllShadingMethods)};
+  std::vector<ShadingMethod> methods{std::begin(kAllShadingMethods), std::end(kAllShadingMethods)};
   float tolerance = 2e-3f; // on the pixel error defined above
   // Pixels above tolerance allowed, as a fraction of the compared pixels (rounding at hard steps
   // that no mask covers: triangle edges in flat shading, depth edges between objects).
@@ -55,9 +54,9 @@ struct CheckOptions {
   // > 0: also mask pixels within this many pixels of the projection of every point and spot light
   // (a light on the surface: the value there depends on the last bit of the position).
   float lightMask = 0.0f;
-  bool compare = true;                // false: NaN/Inf, negatives and the bound only
-  std::optional<float> exactValue;    // every covered pixel's r, g and b must equal this exactly
-  std::uint32_t naive = 0;            // gpu::kNaive* bits: render with a negative-control variant
+  bool compare = true;             // false: NaN/Inf, negatives and the bound only
+  std::optional<float> exactValue; // every covered pixel's r, g and b must equal this exactly
+  std::uint32_t naive = 0;         // gpu::kNaive* bits: render with a negative-control variant
   const std::vector<Mesh> *meshes = nullptr; // meshes[i] for objects[i] (uploadScene); the CPU
                                              // reference builds meshes from MeshDesc only, so
                                              // custom meshes are not compared with it
@@ -91,8 +90,10 @@ struct MethodCheck {
   bool compared = false;      // whether the reference comparison ran
   std::size_t comparedPixels = 0, maskedPixels = 0, coverageDiff = 0, aboveTolerance = 0;
   float maxError = 0.0f, p999Error = 0.0f; // after the shift allowance (top of this file)
-  float rawMaxError = 0.0f;                  // without it, for information
-  std::optional<PixelSample> worst; // the pixel with the largest error (or first non-finite)
+  float rawMaxError = 0.0f;                // without it, for information
+  // The pixel to look at: the first non-finite one, else the most negative, else the most over
+  // the bound, else the largest comparison error, else the largest value.
+  std::optional<PixelSample> worst;
   std::vector<std::string> failures;
   ImageF gpu, reference; // when CheckOptions::keepImages
   bool passed() const { return failures.empty(); }
@@ -119,29 +120,31 @@ inline bool isNaNBits(float v) {
 }
 // A pixel is background only if it is exactly the sentinel with alpha 0.
 inline bool isCovered(const glm::vec4 &p) {
-  return !(p.r == kBackgroundSentinel && p.g == kBackgroundSentinel &&
-           p.b == kBackgroundSentinel && p.a == 0.0f);
+  return !(p.r == kBackgroundSentinel && p.g == kBackgroundSentinel && p.b == kBackgroundSentinel &&
+           p.a == 0.0f);
 }
 
 FloatScan scanImage(const ImageF &image);
 
 // Σ_lights ka·Ia + (kd·Id + ks·Is·(1 + min(4e-7·α, 0.01)))·f_max, maximised over the objects'
 // materials, with a relative slack of 1e-4 and an absolute one of 1e-6 for float rounding (the
-// pow factor allows the Vulkan precision of pow, about 3.3e-7·α relative). f_max is 1 for directional
-// lights and 1/max(a + b·d + c·d², 1e-8) at d = the larger of the shader's clamp 1e-4 and the
-// distance from the light to the object's world bounding box. A channel whose bound overflows a
-// float is +Inf.
+// pow factor allows the Vulkan precision of pow, about 3.3e-7·α relative). f_max is 1 for
+// directional lights and 1/max(a + b·d + c·d², 1e-8) at d = the larger of the shader's clamp 1e-4
+// and the distance from the light to the object's world bounding box. A channel whose bound
+// overflows a float is +Inf.
 glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes = nullptr);
 
-// The scene as checkScene renders it: the background replaced by the sentinel.
+// The scene as checkScene renders it: the background replaced by the sentinel, one sample per
+// pixel (an MSAA resolve would blend the sentinel into edge pixels).
 Scene withSentinelBackground(const Scene &scene);
 
 // One line for a pipeline's result, e.g.
-//   "phong: PASS nan 0 inf 0 neg 0 over-bound 0; max err 1.2e-05 p99.9 3e-06, 0 of 3961 above
-//    0.002; worst (31,40) gpu (..) ref (..)"
+//   "phong   PASS nan 0 inf 0 neg 0 over-bound 0 (max 1.19); max err 0 (raw 0.00038) p99.9 0,
+//    0 of 2636 above 0.002 (248 masked, coverage diff 0); worst (47,17) gpu (..) ref (..)"
+// followed by " -- " and the reasons when it failed.
 std::string describe(const MethodCheck &check, const CheckOptions &options);
 
-// ---- the hard-case table -------------------------------------------------------------------------
+// ---- the hard-case table ------------------------------------------------------------------------
 
 struct HardCase {
   std::string file;   // file name under tests/hard/, e.g. "light_behind.json"

@@ -141,6 +141,8 @@ Result<GpuContext> createContext(const ContextOptions &options) {
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
+  extensions.insert(extensions.end(), options.instanceExtensions.begin(),
+                    options.instanceExtensions.end());
   VkDebugUtilsMessengerCreateInfoEXT messengerInfo{
       .sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT,
       .messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
@@ -211,6 +213,24 @@ Result<GpuContext> createContext(const ContextOptions &options) {
       // Required by Vulkan 1.3; lets workgroup sizes be
       // constants from config.h (LocalSizeId).
       .maintenance4 = VK_TRUE};
+  std::vector<const char *> deviceExtensions;
+  if (options.swapchain) {
+    std::uint32_t n = 0;
+    vkEnumerateDeviceExtensionProperties(c.physicalDevice, nullptr, &n, nullptr);
+    std::vector<VkExtensionProperties> available(n);
+    vkEnumerateDeviceExtensionProperties(c.physicalDevice, nullptr, &n, available.data());
+    const bool has =
+        std::any_of(available.begin(), available.end(), [](const VkExtensionProperties &e) {
+          return std::strcmp(e.extensionName, VK_KHR_SWAPCHAIN_EXTENSION_NAME) == 0;
+        });
+    if (!has) {
+      const std::string name = c.chosen.name;
+      destroyContext(c);
+      return Error{fmt::format("device '{}' cannot present to a window (no {})", name,
+                               VK_KHR_SWAPCHAIN_EXTENSION_NAME)};
+    }
+    deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  }
   const float priority = 1.0f;
   const VkDeviceQueueCreateInfo queueInfo{.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,
                                           .queueFamilyIndex = c.queueFamily,
@@ -220,6 +240,8 @@ Result<GpuContext> createContext(const ContextOptions &options) {
                                       .pNext = &features13,
                                       .queueCreateInfoCount = 1,
                                       .pQueueCreateInfos = &queueInfo,
+                                      .enabledExtensionCount = std::uint32_t(deviceExtensions.size()),
+                                      .ppEnabledExtensionNames = deviceExtensions.data(),
                                       .pEnabledFeatures = &enabled};
   if (VkResult r = vkCreateDevice(c.physicalDevice, &deviceInfo, nullptr, &c.device);
       r != VK_SUCCESS) {

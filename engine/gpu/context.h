@@ -27,6 +27,12 @@ struct ContextOptions {
   bool validation = false;
   std::string device; // selector; empty: SHADELAB_DEVICE, else the best device
   std::string application = "shadelab";
+  // For a window (engine/view): instance extensions to enable (e.g. what
+  // glfwGetRequiredInstanceExtensions lists) and whether to enable VK_KHR_swapchain on the device
+  // (a device without it is then refused). Whether the queue can present to a given surface is
+  // checked by the caller once the surface exists (vkGetPhysicalDeviceSurfaceSupportKHR).
+  std::vector<const char *> instanceExtensions;
+  bool swapchain = false;
 };
 
 struct ValidationStats {

@@ -113,8 +113,8 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
   const VkPipelineDepthStencilStateCreateInfo depth{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
       .depthTestEnable = VK_TRUE,
-      .depthWriteEnable = VK_TRUE,
-      .depthCompareOp = VK_COMPARE_OP_LESS};
+      .depthWriteEnable = desc.depthWrite ? VK_TRUE : VK_FALSE,
+      .depthCompareOp = desc.depthCompare};
   const VkPipelineColorBlendAttachmentState blendAttachment{
       .blendEnable = VK_FALSE,
       .colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |

@@ -34,6 +34,8 @@ struct GraphicsPipelineDesc {
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
+  bool depthWrite = true;
 };
 
 // What the driver reports about a creation (pipeline creation feedback, core in Vulkan 1.3).

@@ -331,6 +331,17 @@ struct Renderer {
   dvec3 background;
   double width, height;
 
+  // What a ray that hits nothing sees: the sky where the scene has an environment, else the
+  // background colour.
+  dvec3 miss(double fx, double fy) const {
+    if (frame.environment.horizon.w < 0.5) return background;
+    const double x = fx / width * 2.0 - 1.0, y = fy / height * 2.0 - 1.0;
+    const glm::dvec4 nearH = clipToWorld * glm::dvec4(x, y, 0.0, 1.0);
+    const glm::dvec4 farH = clipToWorld * glm::dvec4(x, y, 1.0, 1.0);
+    const dvec3 dir = glm::normalize(dvec3(farH) / farH.w - dvec3(nearH) / nearH.w);
+    return shadingd::skyRadiance(frame.environment, dir);
+  }
+
   // The colour seen through framebuffer position (fx, fy), or nothing.
   bool trace(double fx, double fy, dvec3 &colour) const {
     const double x = fx / width * 2.0 - 1.0, y = fy / height * 2.0 - 1.0;
@@ -360,7 +371,7 @@ struct Renderer {
     // fallback, facing the viewer, only guards the impossible.
     const dvec3 n = shadingd::safeNormalize(obj.normalMat * glm::normalize(best.normal),
                                             -glm::normalize(world.direction));
-    colour = shadingd::shadeLights(obj.material, p, n, eye, frame);
+    colour = shadingd::shadeSurface(obj.material, p, n, eye, frame);
     return true;
   }
 
@@ -378,7 +389,7 @@ struct Renderer {
             sum += colour;
             ++hits;
           } else {
-            sum += background;
+            sum += miss(fx, fy);
           }
         }
       }

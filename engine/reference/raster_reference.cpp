@@ -315,7 +315,7 @@ glm::vec3 shadePixel(const ScreenTriangle &t, const ObjectData &obj, int px, int
   if (obj.method == ShadingMethod::Gouraud) return a;
   const glm::vec3 b = w.x * t.v[0].b + w.y * t.v[1].b + w.z * t.v[2].b;
   const glm::vec3 n = shading::fragmentNormal(b, a, eye);
-  return shading::shadeLights(obj.material, a, n, eye, frame);
+  return shading::shadeSurface(obj.material, a, n, eye, frame);
 }
 
 void prepareObject(const Scene &scene, const Object &object, std::optional<ShadingMethod> override,
@@ -339,7 +339,7 @@ void computeVertices(ObjectData &obj, std::uint32_t begin, std::uint32_t end, co
     w.normal = shading::toWorldNormal(obj.normalMat, v.normal);
     w.clip = frame.viewProj * glm::vec4(w.position, 1.0f);
     w.colour = obj.method == ShadingMethod::Gouraud
-                   ? shading::shadeLights(obj.material, w.position, w.normal, eye, frame)
+                   ? shading::shadeSurface(obj.material, w.position, w.normal, eye, frame)
                    : glm::vec3(0.0f);
   }
 }
@@ -350,7 +350,7 @@ void computeFaceColours(ObjectData &obj, const std::vector<gpu::GpuFace> &faces,
   for (std::uint32_t i = begin; i < end; ++i) {
     const glm::vec3 p = shading::toWorldPoint(obj.model, glm::vec3(faces[i].center));
     const glm::vec3 n = shading::toWorldNormal(obj.normalMat, glm::vec3(faces[i].normal));
-    obj.faceColours[i] = shading::shadeLights(obj.material, p, n, eye, frame);
+    obj.faceColours[i] = shading::shadeSurface(obj.material, p, n, eye, frame);
   }
 }
 
@@ -369,6 +369,19 @@ ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &o
   // About 12 KiB: kept off the stack.
   const auto frame = std::make_unique<gpu::GpuFrame>(packFrame(scene, viewProj));
   const glm::vec3 eye = scene.camera.position;
+  if (scene.environment.enabled) {
+    // The GPU's sky pass: the ray through each pixel centre, unprojected with invViewProj.
+    for (std::uint32_t py = 0; py < height; ++py)
+      for (std::uint32_t px = 0; px < width; ++px) {
+        const glm::vec2 ndc((px + 0.5f) / float(width) * 2.0f - 1.0f,
+                            (py + 0.5f) / float(height) * 2.0f - 1.0f);
+        const glm::vec4 nearH = frame->invViewProj * glm::vec4(ndc, 0.0f, 1.0f);
+        const glm::vec4 farH = frame->invViewProj * glm::vec4(ndc, 1.0f, 1.0f);
+        const glm::vec3 dir = shading::safeNormalize(
+            glm::vec3(farH) / farH.w - glm::vec3(nearH) / nearH.w, glm::vec3(0.0f, 0.0f, -1.0f));
+        image.at(px, py) = glm::vec4(shading::skyRadiance(frame->environment, dir), 0.0f);
+      }
+  }
   const Viewport vp{int(width), int(height), kGuardBandPixels / float(width),
                     kGuardBandPixels / float(height)};
 

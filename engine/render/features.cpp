@@ -13,9 +13,12 @@ SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> ov
       ++f.attenuatedLights;
   for (const Object &o : scene.objects) {
     ++f.objects[std::size_t(effectiveShading(scene, o, override))];
-    if (scene.materials.at(o.material).specularModel == SpecularModel::Blinn) ++f.blinnObjects;
+    const Material &m = scene.materials.at(o.material);
+    if (m.specularModel == SpecularModel::Blinn) ++f.blinnObjects;
+    if (scene.environment.enabled && m.hasEffects()) ++f.effectObjects;
   }
   f.samples = scene.output.samples;
+  f.environment = scene.environment.enabled;
   return f;
 }
 
@@ -26,6 +29,8 @@ std::vector<std::string> framePasses(const SceneFeatures &f) {
   passes.push_back(f.samples > 1
                        ? fmt::format("main (graphics, {} samples, resolved at the end)", f.samples)
                        : std::string("main (graphics)"));
+  if (f.environment)
+    passes.push_back("sky (a draw at the end of main: the environment where no object is)");
   passes.push_back("readback (colour to host memory)");
   return passes;
 }
@@ -42,7 +47,11 @@ std::string describeFeatures(const SceneFeatures &f) {
   s += "light code: one loop per light type present, bounded by specialization constants; no code "
        "for "
        "absent types\n";
-  s += "not in this build: textures, shadows, environment maps, reflection and refraction\n";
+  s += f.environment
+           ? fmt::format("environment: procedural sky, reflected or refracted by {} object(s)\n",
+                         f.effectObjects)
+           : std::string("environment: none (no sky pass, no environment code)\n");
+  s += "not in this build: textures, shadows\n";
   s += "passes:\n";
   for (const std::string &p : framePasses(f)) s += "  " + p + "\n";
   return s;

@@ -17,6 +17,9 @@ struct SceneFeatures {
   std::uint32_t objects[3] = {0, 0, 0}; // per ShadingMethod: flat, gouraud, phong
   std::uint32_t blinnObjects = 0;       // objects whose material uses the Blinn specular model
   std::uint32_t samples = 1;
+  bool environment = false;        // the procedural sky: a sky pass, and what materials mirror
+  std::uint32_t effectObjects = 0; // objects that reflect or refract it (their pipelines get the
+                                   // environment code; all others have none)
 };
 
 SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> override = {});

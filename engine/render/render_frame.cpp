@@ -14,8 +14,22 @@ PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
   return toPipelineKind(o.shading.value_or(d.method));
 }
 
-void recordFlatPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const LightCounts &lights,
-                    const FrameOptions &o) {
+PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightCounts &lights,
+                              const Scene &scene, const FrameOptions &o, VkFormat format,
+                              std::uint32_t samples) {
+  const bool environment =
+      scene.environment.enabled && (d.material.effects.x > 0.0f || d.material.effects.y > 0.0f);
+  return {.kind = kind,
+          .lights = lights,
+          .specular = d.specular,
+          .colorFormat = format,
+          .naive = o.naive,
+          .samples = samples,
+          .environment = environment && kind != PipelineKind::Constant};
+}
+
+void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
+                    const LightCounts &lights, const FrameOptions &o) {
   bool any = false;
   VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
@@ -25,7 +39,8 @@ void recordFlatPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const L
                               &s.descriptorSet, 0, nullptr);
       any = true;
     }
-    VkPipeline p = flatComputePipeline(r, lights, d.specular, o.naive);
+    VkPipeline p = flatComputePipeline(
+        r, variantFor(d, PipelineKind::Flat, lights, scene, o, VK_FORMAT_UNDEFINED, 1));
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bound = p);
     const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
@@ -48,7 +63,7 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   updateFrame(s, scene, float(target.extent.width) / float(target.extent.height));
   beginTimestamp(cmd, r.timestamps, 0);
   beginStatistics(cmd, r.statistics);
-  recordFlatPass(r, s, cmd, lights, o);
+  recordFlatPass(r, s, scene, cmd, lights, o);
 
   const bool msaa = target.samples > VK_SAMPLE_COUNT_1_BIT;
   transitionImage(cmd, target.color, VK_IMAGE_LAYOUT_UNDEFINED,
@@ -107,8 +122,8 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   VkPipeline bound = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
     const PipelineKind kind = kindFor(d, o);
-    VkPipeline p = graphicsPipeline(
-        r, {kind, lights, d.specular, target.color.format, o.naive, std::uint32_t(target.samples)});
+    VkPipeline p = graphicsPipeline(r, variantFor(d, kind, lights, scene, o, target.color.format,
+                                                  std::uint32_t(target.samples)));
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
     vkCmdSetFrontFace(cmd,
                       d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
@@ -118,6 +133,20 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
       vkCmdDraw(cmd, d.indexCount, 1, d.firstIndex, 0);
     else
       vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+  }
+  if (scene.environment.enabled) {
+    // After the objects: the sky is shaded only where the depth is still the cleared far plane.
+    const PipelineVariantKey sky{.kind = PipelineKind::Sky,
+                                 .lights = {},
+                                 .specular = SpecularModel::Phong,
+                                 .colorFormat = target.color.format,
+                                 .samples = std::uint32_t(target.samples)};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, graphicsPipeline(r, sky));
+    if (s.draws.empty())
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
+                              &s.descriptorSet, 0, nullptr);
+    vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
   }
   vkCmdEndRendering(cmd);
   endStatistics(cmd, r.statistics);

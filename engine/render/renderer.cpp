@@ -11,9 +11,9 @@ namespace sl {
 
 namespace {
 
-constexpr const char *kShaderFiles[] = {"position.vert", "flat.vert",     "flat_faces.comp",
-                                        "flat.frag",     "constant.frag", "gouraud.vert",
-                                        "gouraud.frag",  "phong.vert",    "phong.frag"};
+constexpr const char *kShaderFiles[] = {
+    "position.vert", "flat.vert",  "flat_faces.comp", "flat.frag", "constant.frag", "gouraud.vert",
+    "gouraud.frag",  "phong.vert", "phong.frag",      "sky.vert",  "sky.frag"};
 
 } // namespace
 
@@ -40,17 +40,18 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecNumPoint), k.lights.point},
           {std::uint32_t(gpu::kSpecNumSpot), k.lights.spot},
           {std::uint32_t(gpu::kSpecSpecularModel), std::uint32_t(k.specular)},
-          {std::uint32_t(gpu::kSpecNaive), k.naive}};
+          {std::uint32_t(gpu::kSpecNaive), k.naive},
+          {std::uint32_t(gpu::kSpecEnvironment), k.environment ? 1u : 0u}};
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
-  return fmt::format("{}{} a{} d{} p{} s{} {}{}{}", toString(k.kind), suffix, k.lights.ambient,
+  return fmt::format("{}{} a{} d{} p{} s{} {}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
                      k.lights.directional, k.lights.point, k.lights.spot,
                      k.specular == SpecularModel::Blinn ? "blinn" : "phong",
                      k.naive ? fmt::format(" naive{}", k.naive) : "",
-                     k.samples > 1 ? fmt::format(" msaa{}", k.samples) : "");
+                     k.samples > 1 ? fmt::format(" msaa{}", k.samples) : "",
+                     k.environment ? " environment" : "");
 }
-
 
 } // namespace
 
@@ -64,6 +65,8 @@ const char *toString(PipelineKind kind) {
     return "phong";
   case PipelineKind::Constant:
     return "constant";
+  case PipelineKind::Sky:
+    return "sky";
   }
   return "?";
 }
@@ -133,6 +136,14 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
     desc.fragmentShader = r.shaders.at("flat.frag");
     desc.vertexInputs = 0;
     break;
+  case PipelineKind::Sky:
+    desc.vertexShader = r.shaders.at("sky.vert");
+    desc.fragmentShader = r.shaders.at("sky.frag");
+    desc.vertexInputs = 0;
+    desc.cullMode = VK_CULL_MODE_NONE;
+    desc.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL; // only where depth is still the cleared 1
+    desc.depthWrite = false;
+    break;
   case PipelineKind::Constant:
     desc.vertexShader = r.shaders.at("position.vert");
     desc.fragmentShader = r.shaders.at("constant.frag");
@@ -154,14 +165,16 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
   return p;
 }
 
-VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular,
-                               std::uint32_t naive) {
-  const PipelineVariantKey key{PipelineKind::Flat, lights, specular, VK_FORMAT_UNDEFINED, naive};
+VkPipeline flatComputePipeline(Renderer &r, PipelineVariantKey key) {
+  key.kind = PipelineKind::Flat; // a compute pass: no target format, no samples
+  key.colorFormat = VK_FORMAT_UNDEFINED;
+  key.samples = 1;
   if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end())
     return it->second;
   PipelineFeedback fb;
-  VkPipeline p = createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"),
-                                       r.pipelineLayout, specialization(key), r.pipelineCache.cache, &fb);
+  VkPipeline p =
+      createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"), r.pipelineLayout,
+                            specialization(key), r.pipelineCache.cache, &fb);
   r.creations.push_back({variantName(key, "-faces"), fb.milliseconds, fb.cacheHit});
   r.flatComputePipelines[key] = p;
   return p;

@@ -24,7 +24,8 @@ namespace sl {
 
 // What a draw's pipeline does. Flat, Gouraud and Phong are the three shading methods; Constant
 // (material diffuse colour, no lighting) is the cost floor the benchmarks compare against.
-enum class PipelineKind : std::uint32_t { Flat, Gouraud, Phong, Constant };
+// Sky draws the procedural environment behind everything (scenes with an environment only).
+enum class PipelineKind : std::uint32_t { Flat, Gouraud, Phong, Constant, Sky };
 const char *toString(PipelineKind kind);
 PipelineKind toPipelineKind(ShadingMethod method);
 
@@ -33,13 +34,15 @@ struct PipelineVariantKey {
   PipelineKind kind;
   LightCounts lights;
   SpecularModel specular;
-  VkFormat colorFormat;    // VK_FORMAT_UNDEFINED for the flat compute pass
+  VkFormat colorFormat;      // VK_FORMAT_UNDEFINED for the flat compute pass
   std::uint32_t naive = 0;   // gpu::kNaive* bits: negative-control variants (tests only)
   std::uint32_t samples = 1; // MSAA samples of the target
+  bool environment = false;  // the material reflects or refracts the scene's environment
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
-                        k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples);
+                        k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples,
+                        k.environment);
     };
     return t(*this) < t(o);
   }
@@ -56,7 +59,7 @@ struct Renderer {
   const GpuContext *context = nullptr;
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
-  PipelineCache pipelineCache; // persisted on disk (gpu/pipeline_cache.h)
+  PipelineCache pipelineCache;                   // persisted on disk (gpu/pipeline_cache.h)
   std::map<std::string, VkShaderModule> shaders; // by file name, e.g. "phong.frag"
   std::map<PipelineVariantKey, VkPipeline> graphicsPipelines;
   std::map<PipelineVariantKey, VkPipeline> flatComputePipelines;
@@ -75,7 +78,8 @@ void destroyRenderer(Renderer &renderer); // waits for the device first
 
 // The pipeline for a variant, created on first use.
 VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key);
-VkPipeline flatComputePipeline(Renderer &r, const LightCounts &lights, SpecularModel specular,
-                               std::uint32_t naive = 0);
+// The flat pass's compute pipeline for the key's lights, specular model, naive bits and
+// environment (its kind, format and samples are ignored).
+VkPipeline flatComputePipeline(Renderer &r, PipelineVariantKey key);
 
 } // namespace sl

@@ -56,6 +56,22 @@ struct Material {
   glm::vec3 specular{0.0f}; // ks
   float shininess = 32.0f;  // α ≥ 0
   SpecularModel specularModel = SpecularModel::Phong;
+  // Environment effects (shaders/include/shadelab/environment.h), used only when the scene has an
+  // environment: the mirror reflection's weight, the refraction's weight and index of refraction,
+  // and Schlick Fresnel on the reflection.
+  float reflect = 0.0f;       // [0, 1]
+  float refractAmount = 0.0f; // [0, 1]
+  float ior = 1.5f;           // > 0 (< 1: a less dense medium, with total internal reflection)
+  bool fresnel = false;
+  bool hasEffects() const { return reflect > 0.0f || refractAmount > 0.0f; }
+};
+
+// The procedural sky: drawn as the background, and what reflective and refractive materials see.
+struct Environment {
+  bool enabled = false;
+  glm::vec3 zenith{0.25f, 0.45f, 0.85f};
+  glm::vec3 horizon{0.8f, 0.85f, 0.9f};
+  glm::vec3 ground{0.3f, 0.27f, 0.22f};
 };
 
 enum class MeshType { Sphere, Icosphere, Plane, Cube, Cylinder, Cone, Torus };
@@ -111,6 +127,7 @@ struct Scene {
   std::filesystem::path source; // the file it was loaded from (empty when built in code)
   Camera camera;
   Output output;
+  Environment environment;
   std::vector<Light> lights;
   std::vector<Material> materials;
   std::vector<Object> objects;

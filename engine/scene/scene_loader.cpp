@@ -337,13 +337,16 @@ glm::vec3 readDirection(const Node &n) {
 // ---- sections ----------------------------------------------------------------------------------
 
 // The fields each object of the format may have.
-constexpr std::string_view kSceneFields[] = {"comment", "camera",    "output",
-                                             "lights",  "materials", "objects"};
+constexpr std::string_view kSceneFields[] = {"comment",   "camera",  "output",     "lights",
+                                             "materials", "objects", "environment"};
+constexpr std::string_view kEnvironmentFields[] = {"type", "zenith", "horizon", "ground"};
+constexpr std::string_view kRefractFields[] = {"amount", "ior"};
 constexpr std::string_view kCameraFields[] = {"position", "target", "up", "fov_y", "near", "far"};
 constexpr std::string_view kOutputFields[] = {"width", "height", "shading", "background",
                                               "samples"};
-constexpr std::string_view kMaterialFields[] = {"ambient", "diffuse", "specular", "shininess",
-                                                "specular_model"};
+constexpr std::string_view kMaterialFields[] = {"ambient",   "diffuse",        "specular",
+                                                "shininess", "specular_model", "reflect",
+                                                "refract",   "fresnel"};
 constexpr std::string_view kObjectFields[] = {"name",     "mesh",  "material", "position",
                                               "rotation", "scale", "shading"};
 // Lights: `ambient` (Ia) applies to every type; the spot light has every other field.
@@ -495,6 +498,26 @@ Material readMaterialBody(const Node &n, std::string name) {
   if (auto f = member(n, "shininess")) m.shininess = readFloatAtLeast(*f, 0.0);
   if (auto f = member(n, "specular_model"))
     m.specularModel = readEnum(*f, kSpecularModels, "specular model");
+  auto unit = [](const Node &f) {
+    const float v = readFloatAtLeast(f, 0.0);
+    if (!(v <= 1.0f)) fail(f.path, fmt::format("must be ≤ 1, got {}", v));
+    return v;
+  };
+  if (auto f = member(n, "reflect")) m.reflect = unit(*f);
+  if (auto f = member(n, "refract")) {
+    expectObject(*f);
+    checkFields(*f, kRefractFields);
+    m.refractAmount = 1.0f;
+    if (auto a = member(*f, "amount")) m.refractAmount = unit(*a);
+    if (auto i = member(*f, "ior")) {
+      m.ior = readPositive(*i);
+      if (!(m.ior <= 10.0f)) fail(i->path, fmt::format("must be ≤ 10, got {}", m.ior));
+    }
+  }
+  if (auto f = member(n, "fresnel")) {
+    if (!(*f)->is_boolean()) fail(f->path, "must be true or false, got " + describe(**f));
+    m.fresnel = (*f)->get<bool>();
+  }
   return m;
 }
 
@@ -658,6 +681,20 @@ Scene readScene(const Json &json) {
   if (auto f = member(root, "camera")) scene.camera = readCamera(*f);
   if (auto f = member(root, "output")) scene.output = readOutput(*f);
   if (auto f = member(root, "lights")) scene.lights = readLights(*f);
+  if (auto f = member(root, "environment")) {
+    expectObject(*f);
+    checkFields(*f, kEnvironmentFields);
+    auto type = member(*f, "type");
+    if (!type)
+      fail(f->path,
+           "needs \"type\": \"sky\" (the procedural sky; image environments need textures)");
+    if (!(*type)->is_string() || (*type)->get<std::string>() != "sky")
+      fail(type->path, "must be \"sky\", got " + describe(**type));
+    scene.environment.enabled = true;
+    if (auto c = member(*f, "zenith")) scene.environment.zenith = readColor(*c);
+    if (auto c = member(*f, "horizon")) scene.environment.horizon = readColor(*c);
+    if (auto c = member(*f, "ground")) scene.environment.ground = readColor(*c);
+  }
   MaterialIndex index;
   if (auto f = member(root, "materials")) readMaterials(*f, scene.materials, index);
   if (auto f = member(root, "objects")) {

@@ -17,23 +17,33 @@
 #define SL_AMBIENT_SUM vec3(frame.ambientSum)
 #define SL_SPECULAR_MODEL(m) uint(m.diffuse.w)
 #define SL_NAIVE 0u // the CPU reference is always the guarded model
+#define SL_LIGHTS_ARGS , frame
+#define SL_ENVIRONMENT frame.environment
+// The same condition the renderer turns into the pipeline's specialization constant.
+#define SL_ENVIRONMENT_ON(m)                                                                       \
+  (frame.environment.horizon.w > real(0.5) && (m.effects.x > real(0) || m.effects.y > real(0)))
 
 namespace sl::shading {
 using namespace sl::gpu;
 using real = float;
-using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
+using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow, glm::reflect,
+    glm::refract;
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
+#include "shadelab/environment.h"
 } // namespace sl::shading
 
 #undef SHADELAB_LIGHTING_H
 #undef SHADELAB_SURFACE_H
+#undef SHADELAB_ENVIRONMENT_H
 namespace sl::shadingd {
 using namespace sl::gpud;
 using real = double;
-using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
+using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow, glm::reflect,
+    glm::refract;
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
+#include "shadelab/environment.h"
 } // namespace sl::shadingd
 
 #undef SL_FN
@@ -46,3 +56,6 @@ using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::pow;
 #undef SL_AMBIENT_SUM
 #undef SL_SPECULAR_MODEL
 #undef SL_NAIVE
+#undef SL_LIGHTS_ARGS
+#undef SL_ENVIRONMENT
+#undef SL_ENVIRONMENT_ON

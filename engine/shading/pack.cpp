@@ -47,6 +47,8 @@ gpu::GpuMaterial packMaterial(const Material &material) {
   g.ambient = glm::vec4(material.ambient, material.shininess);
   g.diffuse = glm::vec4(material.diffuse, float(std::uint32_t(material.specularModel)));
   g.specular = glm::vec4(material.specular, 0.0f);
+  g.effects = glm::vec4(material.reflect, material.refractAmount, material.ior,
+                        material.fresnel ? 1.0f : 0.0f);
   return g;
 }
 
@@ -59,6 +61,11 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   glm::vec3 ambient(0.0f);
   for (const Light &l : scene.lights) ambient += l.ambient;
   f.ambientSum = glm::vec4(ambient, 0.0f);
+  const Environment &env = scene.environment;
+  f.environment.zenith = glm::vec4(env.zenith, 0.0f);
+  f.environment.horizon = glm::vec4(env.horizon, env.enabled ? 1.0f : 0.0f);
+  f.environment.ground = glm::vec4(env.ground, 0.0f);
+  f.invViewProj = glm::inverse(viewProj);
   std::uint32_t next = 0;
   for (LightType type :
        {LightType::Ambient, LightType::Directional, LightType::Point, LightType::Spot})
@@ -76,7 +83,7 @@ gpud::GpuLight toDouble(const gpu::GpuLight &l) {
 } // namespace
 
 gpud::GpuMaterial toDouble(const gpu::GpuMaterial &m) {
-  return {d(m.ambient), d(m.diffuse), d(m.specular)};
+  return {d(m.ambient), d(m.diffuse), d(m.specular), d(m.effects)};
 }
 
 gpud::GpuFrame toDouble(const gpu::GpuFrame &f) {
@@ -84,6 +91,8 @@ gpud::GpuFrame toDouble(const gpu::GpuFrame &f) {
   g.viewProj = glm::dmat4(f.viewProj);
   g.eye = d(f.eye);
   g.ambientSum = d(f.ambientSum);
+  g.environment = {d(f.environment.zenith), d(f.environment.horizon), d(f.environment.ground)};
+  g.invViewProj = glm::dmat4(f.invViewProj);
   g.lightCounts = f.lightCounts;
   for (std::uint32_t i = 0; i < gpu::kMaxLights; ++i) g.lights[i] = toDouble(f.lights[i]);
   return g;

@@ -40,14 +40,17 @@ namespace sl::gpu {
 // reflection). Every member is a vec4, uvec4 or mat4, so C++ adds no padding.
 static_assert(sizeof(GpuLight) == 96);
 static_assert(offsetof(GpuLight, attenuation) == 80);
-static_assert(sizeof(GpuMaterial) == 48);
+static_assert(sizeof(GpuMaterial) == 64);
+static_assert(sizeof(GpuEnvironment) == 48);
 static_assert(sizeof(GpuObject) == 144);
 static_assert(offsetof(GpuObject, offsets) == 128);
-static_assert(sizeof(GpuDrawConstants) == 64);
+static_assert(sizeof(GpuDrawConstants) == 80);
 static_assert(offsetof(GpuDrawConstants, material) == 16);
 static_assert(sizeof(GpuFace) == 32);
 static_assert(offsetof(GpuFrame, lightCounts) == 96);
-static_assert(offsetof(GpuFrame, lights) == 112);
-static_assert(sizeof(GpuFrame) == 112 + 96 * kMaxLights);
+static_assert(offsetof(GpuFrame, environment) == 112);
+static_assert(offsetof(GpuFrame, invViewProj) == 160);
+static_assert(offsetof(GpuFrame, lights) == 224);
+static_assert(sizeof(GpuFrame) == 224 + 96 * kMaxLights);
 static_assert(sizeof(GpuFrame) <= 65536, "must fit lavapipe's maxUniformBufferRange");
 } // namespace sl::gpu

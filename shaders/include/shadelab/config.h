@@ -36,6 +36,7 @@ const int kSpecNumDirectional = 1;
 const int kSpecNumPoint = 2;
 const int kSpecNumSpot = 3;
 const int kSpecSpecularModel = 4; // kSpecularPhong or kSpecularBlinn
+const int kSpecEnvironment = 6; // 1: the material reflects or refracts a present environment
 const int kSpecNaive = 5;         // kNaive* bits: deliberately unguarded variants (negative controls)
 
 // Negative controls for the hard-case checker (docs/robustness.md): pipelines built with these

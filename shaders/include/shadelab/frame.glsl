@@ -16,6 +16,8 @@ layout(constant_id = kSpecNumSpot) const uint numSpot = 0u;
 layout(constant_id = kSpecSpecularModel) const uint specularModel = kSpecularPhong;
 // Negative-control variants only (config.h kNaive*); 0 in every normal pipeline.
 layout(constant_id = kSpecNaive) const uint naiveFlags = 0u;
+// 1 when the material reflects or refracts the scene's environment (environment.h).
+layout(constant_id = kSpecEnvironment) const uint environmentOn = 0u;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
 layout(set = 0, binding = kBindingObjects, std430) readonly buffer ObjectBlock { GpuObject objects[]; };
@@ -32,8 +34,12 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 #define SL_AMBIENT_SUM vec3(frame.ambientSum)
 #define SL_SPECULAR_MODEL(m) specularModel
 #define SL_NAIVE naiveFlags
+#define SL_LIGHTS_ARGS
+#define SL_ENVIRONMENT frame.environment
+#define SL_ENVIRONMENT_ON(m) (environmentOn != 0u)
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
+#include "shadelab/environment.h"
 
 vec4 clipPosition(mat4 model, vec3 objectPosition) {
   return frame.viewProj * vec4(toWorldPoint(model, objectPosition), 1.0);

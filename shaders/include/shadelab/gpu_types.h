@@ -20,6 +20,16 @@ struct GpuMaterial {
   vec4 ambient;  // rgb: ka; w: shininess α
   vec4 diffuse;  // rgb: kd; w: specular model (kSpecularPhong or kSpecularBlinn, as a float)
   vec4 specular; // rgb: ks; w: unused
+  vec4 effects;  // x: reflect amount; y: refract amount; z: index of refraction; w: 1 = Schlick
+                 // Fresnel on the reflection (environment.h). All 0: the material has no effects.
+};
+
+// The procedural sky (environment.h): a gradient from the horizon up to the zenith and down to the
+// ground. horizon.w = 1 when the scene has an environment, 0 when not.
+struct GpuEnvironment {
+  vec4 zenith;  // rgb: radiance straight up
+  vec4 horizon; // rgb: radiance at the horizon; w: 1 = present
+  vec4 ground;  // rgb: radiance straight down
 };
 
 struct GpuObject {
@@ -48,6 +58,8 @@ struct GpuFrame {
   vec4 eye;          // xyz: camera position
   vec4 ambientSum;   // rgb: Σ Ia over every light (the ambient term is ka·Σ Ia)
   uvec4 lightCounts; // ambient, directional, point, spot (shaders use specialization constants)
+  GpuEnvironment environment;
+  mat4 invViewProj; // clip -> world: the sky pass unprojects each pixel with it
   GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot
 };
 

@@ -1,0 +1,132 @@
+// shadelab batch JOBS.json: many offscreen renders from a job file, sharded across workers by a
+// deterministic slice (docs/batch.md).
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "apps/shadelab/commands.h"
+#include "batch/batch_runner.h"
+#include "batch/job_file.h"
+
+namespace sl::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BatchCommandOptions {
+  std::string jobFile;
+  std::string out;
+  std::string shard;
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  bool resume = false;
+  bool failFast = false;
+  bool list = false;
+  std::string summary;
+  std::string progress = "auto";
+  DeviceOptions device;
+};
+
+ProgressStyle progressStyle(const std::string &name) {
+  if (name == "bar") return ProgressStyle::Bar;
+  if (name == "log") return ProgressStyle::Log;
+  if (name == "none") return ProgressStyle::None;
+  return ProgressStyle::Auto;
+}
+
+// Written beside the final name and renamed, like the images.
+Result<void> writeSummary(const fs::path &path, const std::string &text) {
+  const fs::path tmp = path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(),
+                                                        ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out.flush()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return Error{fmt::format("{}: cannot write the summary", path.string())};
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return Error{fmt::format("{}: cannot write the summary: {}", path.string(), ec.message())};
+  return {};
+}
+
+int runBatchCommand(const BatchCommandOptions &o) {
+  Result<JobFile> file = loadJobFile(o.jobFile);
+  if (!file) return fail(file.error().message);
+  Result<std::vector<WorkItem>> items = workItems(*file, o.out);
+  if (!items) return fail(items.error().message);
+  Shard shard;
+  if (!o.shard.empty()) {
+    Result<Shard> parsed = parseShard(o.shard);
+    if (!parsed) return fail(parsed.error().message);
+    shard = *parsed;
+  }
+  const ItemRange range = shardRange(items->size(), shard);
+  const std::span<const WorkItem> slice(items->data() + range.begin, range.end - range.begin);
+
+  if (o.list) { // what this shard would render (with --resume: what is left to render)
+    for (const WorkItem &item : slice)
+      if (!o.resume || !isCompleteOutput(item.output)) std::printf("%s\n", item.output.c_str());
+    return 0;
+  }
+  const BatchOptions options{
+      .encoderThreads = o.jobs,
+      .resume = o.resume,
+      .failFast = o.failFast,
+      .device = {.validation = o.device.validation, .device = o.device.device},
+      .progress = progressStyle(o.progress),
+      .shard = shard};
+  const BatchReport report = runBatch(*file, slice, options);
+  const std::string summary = batchSummaryJson(*file, report);
+  if (o.summary.empty()) {
+    std::fputs(summary.c_str(), stdout);
+  } else if (Result<void> ok = writeSummary(o.summary, summary); !ok) {
+    fail(ok.error().message);
+    return std::max(report.exitStatus(), 1);
+  }
+  if (!report.error.empty()) fail(report.error);
+  return report.exitStatus();
+}
+
+} // namespace
+
+Command addBatchCommand(CLI::App &app) {
+  auto o = std::make_shared<BatchCommandOptions>();
+  CLI::App *cmd = app.add_subcommand(
+      "batch", "render the jobs of a job file (turntables, camera paths, shading methods) to "
+               "image files; shardable across workers (docs/batch.md)");
+  cmd->add_option("jobs_file", o->jobFile, "job file (JSON, docs/batch.md)")->required();
+  cmd->add_option("--out", o->out,
+                  "folder that relative output patterns resolve against (default: the job "
+                  "file's folder)");
+  cmd->add_option("--shard", o->shard,
+                  "render only slice I of N (I counts from 0: 0/4 … 3/4), e.g. "
+                  "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT or $JOB_COMPLETION_INDEX/N");
+  cmd->add_option("--jobs", o->jobs,
+                  "encoder threads that write images while the next frame renders; 0 encodes "
+                  "serially on the render thread (default: the number of CPU threads)")
+      ->check(CLI::Range(0, 256));
+  cmd->add_flag("--resume", o->resume, "skip outputs that already exist and are complete");
+  cmd->add_flag("--fail-fast", o->failFast,
+                "stop at the first failing job (default: report it and go on)");
+  cmd->add_option("--summary", o->summary,
+                  "write the JSON summary to this file instead of standard output");
+  cmd->add_flag("--list", o->list,
+                "print the outputs this shard would render (with --resume: those still "
+                "missing) and exit");
+  cmd->add_option("--progress", o->progress,
+                  "auto (a bar on a terminal, else log lines), bar, log or none")
+      ->check(CLI::IsMember({"auto", "bar", "log", "none"}));
+  addDeviceOptions(*cmd, o->device);
+  return [o] { return runBatchCommand(*o); };
+}
+
+} // namespace sl::app

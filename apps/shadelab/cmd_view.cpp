@@ -1,0 +1,107 @@
+// shadelab view SCENE: the interactive window (docs/viewer.md), or a scripted session for tests.
+#include <cstdio>
+#include <optional>
+
+#include <fmt/format.h>
+#include <vulkan/vulkan.h>
+
+#include "apps/shadelab/commands.h"
+#include "scene/scene_loader.h"
+#include "view/viewer.h"
+
+namespace sl::app {
+
+namespace {
+
+struct ViewCliOptions {
+  std::string scene;
+  std::string shading;
+  std::string size;
+  int samples = 0; // 0: the scene's output.samples
+  bool noVsync = false;
+  bool noUi = false;
+  int frames = 0;
+  std::string screenshot;
+  std::string script;
+  DeviceOptions device;
+};
+
+Result<VkExtent2D> parseSize(const std::string &text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
+  if (w < 1 || h < 1 || w > 16384 || h > 16384)
+    return Error{fmt::format("--size: {}x{} is outside 1..16384 in each dimension", w, h)};
+  return VkExtent2D{w, h};
+}
+
+int runView(const ViewCliOptions &o) {
+  Result<Scene> loaded = loadSceneFile(o.scene);
+  if (!loaded) return fail(loaded.error().message);
+  ViewerOptions v;
+  v.scene = std::move(*loaded);
+  if (!o.shading.empty()) {
+    v.shading = parseShadingMethod(o.shading);
+    if (!v.shading)
+      return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
+  }
+  if (!o.size.empty()) {
+    Result<VkExtent2D> size = parseSize(o.size);
+    if (!size) return fail(size.error().message);
+    v.scene.output.width = size->width;
+    v.scene.output.height = size->height;
+  }
+  if (o.samples > 0) v.scene.output.samples = std::uint32_t(o.samples);
+  if (!o.script.empty()) {
+    Result<std::vector<ScriptEvent>> script = loadInputScript(o.script);
+    if (!script) return fail(script.error().message);
+    v.script = std::move(*script);
+  }
+  if (!o.screenshot.empty() && o.frames == 0 && v.script.empty())
+    return fail("--screenshot needs --frames N or --script FILE (scripted mode)");
+  v.vsync = !o.noVsync;
+  v.ui = !o.noUi;
+  v.frames = std::uint32_t(o.frames);
+  v.screenshot = o.screenshot;
+  v.device = o.device.device;
+  v.validation = o.device.validation;
+  Result<ViewerSummary> summary = runViewer(v);
+  if (!summary) return fail(summary.error().message);
+  if (v.frames > 0 || !v.script.empty())
+    std::printf("%u frames: gpu median %.3f ms (scene render, timestamps), cpu median %.3f ms per "
+                "frame (whole loop, present included)\n",
+                summary->frames, summary->medianGpuMs, summary->medianCpuMs);
+  if (summary->validationMessages > 0)
+    return fail(
+        fmt::format("{} Vulkan validation messages (see above)", summary->validationMessages));
+  return 0;
+}
+
+} // namespace
+
+Command addViewCommand(CLI::App &app) {
+  auto o = std::make_shared<ViewCliOptions>();
+  CLI::App *cmd = app.add_subcommand(
+      "view", "open a window on a scene: orbit, pan, zoom, fly; keys 1/2/3 switch flat, Gouraud, "
+              "Phong; P screenshot (docs/viewer.md)");
+  cmd->add_option("scene", o->scene, "scene file (JSON, docs/scene-format.md)")->required();
+  cmd->add_option("--shading", o->shading,
+                  "override every object's method at start: flat, gouraud or phong");
+  cmd->add_option("--size", o->size, "initial window size, WIDTHxHEIGHT (default: the scene's)");
+  cmd->add_option("--samples", o->samples, "MSAA samples per pixel (overrides output.samples)")
+      ->check(CLI::Range(1, 64));
+  cmd->add_flag("--no-vsync", o->noVsync, "present without waiting for vertical blank");
+  cmd->add_flag("--no-ui", o->noUi, "start with the ImGui panel hidden (H toggles it)");
+  cmd->add_option("--frames", o->frames,
+                  "scripted mode: after the script, render N frames, write --screenshot, exit")
+      ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--screenshot", o->screenshot,
+                  "scripted mode: write the last frame's image (as `render` would) to this file");
+  cmd->add_option("--script", o->script,
+                  "replay input events from a file (docs/viewer.md), then exit");
+  addDeviceOptions(*cmd, o->device);
+  return [o] { return runView(*o); };
+}
+
+} // namespace sl::app

@@ -1,0 +1,483 @@
+#include "batch/batch_runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include "batch/job_messages.h"
+#include "batch/job_scene.h"
+#include "batch/worker_pool.h"
+#include "image/image_io.h"
+#include "render/render_frame.h"
+#include "shading/pack.h"
+
+namespace sl {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double secondsBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// ---- signals -----------------------------------------------------------------------------------
+
+// The signal that asked the batch to stop, 0 if none. A signal handler can only reach a global;
+// this is the one the batch has (two batches in one process would both stop, which is what a
+// Ctrl-C means).
+volatile std::sig_atomic_t gStopSignal = 0;
+
+extern "C" void onStopSignal(int signal) { gStopSignal = signal; }
+
+// While alive, SIGINT and SIGTERM set gStopSignal; the handler resets itself (SA_RESETHAND), so a
+// second signal ends the process the usual way.
+class StopSignals {
+public:
+  explicit StopSignals(bool install) : installed_(install) {
+    gStopSignal = 0;
+    if (!installed_) return;
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND | SA_RESTART;
+    sigaction(SIGINT, &action, &oldInt_);
+    sigaction(SIGTERM, &action, &oldTerm_);
+  }
+  ~StopSignals() {
+    if (!installed_) return;
+    sigaction(SIGINT, &oldInt_, nullptr);
+    sigaction(SIGTERM, &oldTerm_, nullptr);
+  }
+  StopSignals(const StopSignals &) = delete;
+  StopSignals &operator=(const StopSignals &) = delete;
+  int received() const { return gStopSignal; }
+
+private:
+  bool installed_;
+  struct sigaction oldInt_ {}, oldTerm_ {};
+};
+
+// ---- the GPU, created on first use and torn down in one place ----------------------------------
+
+// Which file a GpuScene was uploaded from: consecutive jobs on one unchanged scene file share it.
+struct SceneFileKey {
+  fs::path path;
+  fs::file_time_type modified{};
+  std::uintmax_t size = 0;
+  bool operator==(const SceneFileKey &) const = default;
+};
+
+SceneFileKey sceneFileKey(const fs::path &path) {
+  std::error_code ec;
+  SceneFileKey key{path, fs::last_write_time(path, ec), 0};
+  key.size = fs::file_size(path, ec);
+  return key;
+}
+
+struct GpuSession {
+  GpuContext context;
+  Renderer renderer;
+  GpuScene scene; // the current job's, kept for the next job if it renders the same file
+  SceneFileKey sceneKey;
+  OffscreenTarget target;
+  ~GpuSession() {
+    if (renderer.context) {
+      destroyOffscreenTarget(context, target);
+      destroyGpuScene(renderer, scene);
+      destroyRenderer(renderer);
+    }
+    destroyContext(context);
+  }
+};
+
+Result<void> startGpu(GpuSession &gpu, const ContextOptions &options) {
+  Result<GpuContext> context = createContext(options);
+  if (!context) return context.error();
+  gpu.context = std::move(*context);
+  Result<Renderer> renderer = createRenderer(gpu.context);
+  if (!renderer) return renderer.error();
+  gpu.renderer = std::move(*renderer);
+  return {};
+}
+
+void useTarget(GpuSession &gpu, VkExtent2D extent, ColorFormat format, std::uint32_t samples) {
+  OffscreenTarget &t = gpu.target;
+  if (t.color.image && t.extent.width == extent.width && t.extent.height == extent.height &&
+      t.format == format && std::uint32_t(t.samples) == samples)
+    return;
+  destroyOffscreenTarget(gpu.context, t); // every frame has completed: renderFrame waits
+  t = createOffscreenTarget(gpu.context, extent, format, samples);
+}
+
+// Uploads the job's scene, or keeps the one uploaded for the previous job from the same file:
+// the geometry is the same and only the materials (which the draws carry) may differ.
+void useScene(GpuSession &gpu, const BatchJob &job, const Scene &scene) {
+  const SceneFileKey key = sceneFileKey(job.scene);
+  if (gpu.scene.descriptorPool && gpu.sceneKey == key &&
+      gpu.scene.draws.size() == scene.objects.size()) {
+    for (DrawItem &d : gpu.scene.draws) {
+      const Material &m = scene.materials.at(scene.objects.at(d.objectIndex).material);
+      d.material = packMaterial(m);
+      d.specular = m.specularModel;
+    }
+    return;
+  }
+  destroyGpuScene(gpu.renderer, gpu.scene);
+  gpu.scene = uploadScene(gpu.renderer, scene);
+  gpu.sceneKey = key;
+}
+
+ColorFormat targetFormat(const fs::path &output, bool linear) {
+  if (isFloatImageFormat(output)) return ColorFormat::Float32;
+  return linear ? ColorFormat::Unorm8 : ColorFormat::Srgb8;
+}
+
+// ---- frames: copied out of the readback buffer, then encoded and written by the pool -----------
+
+struct FramePixels {
+  ColorFormat format;
+  std::uint32_t width, height;
+  ImageF linear;                   // Float32 targets
+  std::vector<std::uint8_t> rgba8; // 8-bit targets: the texels as stored (sRGB or linear)
+};
+
+FramePixels copyPixels(const OffscreenTarget &t) {
+  FramePixels p{t.format, t.extent.width, t.extent.height, {}, {}};
+  if (t.format == ColorFormat::Float32)
+    p.linear = readbackImage(t);
+  else
+    p.rgba8 = readbackBytes(t);
+  return p;
+}
+
+Result<void> writeFrame(const fs::path &path, const FramePixels &p) {
+  if (p.format == ColorFormat::Float32) return writeImage(path, p.linear);
+  return writeImage8(path, p.width, p.height, p.rgba8);
+}
+
+// ---- the run -----------------------------------------------------------------------------------
+
+struct Done {
+  std::size_t item; // position in the batch's items, for the report's order
+  std::string path;
+};
+
+struct JobRun {
+  const BatchJob *job = nullptr;
+  std::vector<std::size_t> todo; // positions in the batch's items still to render
+  std::vector<Done> complete;    // outputs complete (resumed or written by this run)
+  bool started = false;
+  Clock::time_point start, end;
+};
+
+struct Run {
+  const JobFile &file;
+  std::span<const WorkItem> items;
+  const BatchOptions &options;
+  BatchReport report;
+  std::vector<JobRun> jobs; // parallel to report.jobs
+  std::mutex mutex;         // guards report and jobs while encoders finish frames
+  StopSignals signals;
+  std::atomic<bool> failFastStop{false};
+  std::unique_ptr<BatchProgress> progress;
+  GpuSession gpu;
+  Clock::time_point start = Clock::now(), firstWrite{}, lastWrite{};
+  bool announcedStop = false;
+
+  bool stopRequested() {
+    if (signals.received() && !announcedStop) {
+      announcedStop = true;
+      progress->message(fmt::format("batch: {}: stopping after the frames in flight (again to "
+                                    "abort at once)",
+                                    signals.received() == SIGINT ? "SIGINT" : "SIGTERM"));
+    }
+    return signals.received() != 0 || failFastStop;
+  }
+};
+
+std::string jobTitle(const BatchJob &job) {
+  return job.name.empty() ? job.fieldPath : fmt::format("{} ({})", job.fieldPath, job.name);
+}
+
+void failJob(Run &run, std::size_t slot, const std::string &error) {
+  {
+    std::lock_guard lock(run.mutex);
+    if (!run.report.jobs[slot].error.empty()) return;
+    run.report.jobs[slot].error = error;
+  }
+  run.progress->message(fmt::format("batch: {} failed: {}", jobTitle(*run.jobs[slot].job), error));
+  if (run.options.failFast) run.failFastStop = true;
+}
+
+// On an encoder thread: write the frame and record the outcome.
+void finishFrame(Run &run, std::size_t slot, std::size_t item, const FramePixels &pixels) {
+  const fs::path &path = run.items[item].output;
+  const Result<void> written = writeFrame(path, pixels);
+  const Clock::time_point now = Clock::now();
+  {
+    std::lock_guard lock(run.mutex);
+    JobRun &job = run.jobs[slot];
+    job.end = std::max(job.end, now);
+    run.lastWrite = std::max(run.lastWrite, now);
+    if (written) {
+      job.complete.push_back({item, path.string()});
+      ++run.report.jobs[slot].rendered;
+      ++run.report.rendered;
+      if (!run.report.firstFrameSeconds) {
+        run.firstWrite = now;
+        run.report.firstFrameSeconds = secondsBetween(run.start, now);
+      }
+    }
+  }
+  run.progress->frameDone();
+  if (!written) failJob(run, slot, written.error().message);
+}
+
+// Output folders exist (they are created) and every output's format is one OpenImageIO writes.
+Result<void> prepareOutputs(const Run &run, const JobRun &job) {
+  std::set<std::pair<fs::path, fs::path>> checked; // (folder, extension)
+  for (std::size_t i : job.todo) {
+    const fs::path &out = run.items[i].output;
+    if (!checked.emplace(out.parent_path(), out.extension()).second) continue;
+    std::error_code ec;
+    if (!out.parent_path().empty()) fs::create_directories(out.parent_path(), ec);
+    if (ec)
+      return Error{fmt::format("{}: cannot create folder {}: {}", out.string(),
+                               out.parent_path().string(), ec.message())};
+    if (Result<void> ok = checkOutputPath(out); !ok) return ok;
+  }
+  return {};
+}
+
+// Renders one job's remaining items; an error fails the job.
+Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
+  JobRun &job = run.jobs[slot];
+  const BatchJob &spec = *job.job;
+  Result<JobScene> prepared = prepareJobScene(run.file, spec);
+  if (!prepared) return prepared.error();
+  JobScene &js = *prepared;
+  if (Result<void> ok = prepareOutputs(run, job); !ok) return ok;
+  if (!run.gpu.renderer.context)
+    if (Result<void> ok = startGpu(run.gpu, run.options.device); !ok) {
+      run.report.error = ok.error().message;
+      run.failFastStop = true; // without a device no job can run
+      return ok;
+    }
+  const VkExtent2D extent{js.scene.output.width, js.scene.output.height};
+  const std::uint32_t maxDim = run.gpu.context.properties.limits.maxImageDimension2D;
+  if (extent.width > maxDim || extent.height > maxDim)
+    return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}",
+                             spec.scene.string(), extent.width, extent.height, maxDim)};
+  const std::uint32_t samples = js.scene.output.samples;
+  if (Result<void> ok = checkSampleCount(run.gpu.context, samples); !ok)
+    return spec.samples ? fileError(run.file.path, spec.fieldPath + ".samples", ok.error().message)
+                        : fileError(spec.scene, "output.samples", ok.error().message);
+
+  useScene(run.gpu, spec, js.scene); // once for all its frames
+  for (std::size_t i : job.todo) {
+    if (run.stopRequested()) break;
+    const WorkItem &item = run.items[i];
+    useTarget(run.gpu, extent, targetFormat(item.output, spec.linear), samples);
+    js.scene.camera = js.cameras[item.frame];
+    renderFrame(run.gpu.renderer, run.gpu.scene, js.scene, run.gpu.target,
+                FrameOptions{.shading = item.shading});
+    auto pixels = std::make_shared<FramePixels>(copyPixels(run.gpu.target));
+    pool.submit([&run, slot, i, pixels] { finishFrame(run, slot, i, *pixels); });
+  }
+  return {};
+}
+
+// Groups the items by job (they are in job order) and applies --resume.
+void planJobs(Run &run) {
+  for (std::size_t i = 0; i < run.items.size(); ++i) {
+    const WorkItem &item = run.items[i];
+    if (run.jobs.empty() || run.jobs.back().job->index != item.job) {
+      run.jobs.push_back({.job = &run.file.jobs.at(item.job)});
+      run.report.jobs.push_back({.job = item.job});
+    }
+    ++run.report.jobs.back().frames;
+    if (run.options.resume && isCompleteOutput(item.output)) {
+      run.jobs.back().complete.push_back({i, item.output.string()});
+      ++run.report.jobs.back().resumed;
+      ++run.report.resumed;
+    } else {
+      run.jobs.back().todo.push_back(i);
+    }
+  }
+}
+
+void finishReport(Run &run) {
+  BatchReport &r = run.report;
+  for (std::size_t slot = 0; slot < r.jobs.size(); ++slot) {
+    JobReport &jr = r.jobs[slot];
+    JobRun &job = run.jobs[slot];
+    std::sort(job.complete.begin(), job.complete.end(),
+              [](const Done &a, const Done &b) { return a.item < b.item; });
+    for (const Done &d : job.complete) jr.outputs.push_back(d.path);
+    if (job.started) jr.seconds = secondsBetween(job.start, job.end);
+    if (!jr.error.empty())
+      jr.status = JobStatus::Failed;
+    else if (jr.rendered + jr.resumed == jr.frames)
+      jr.status = JobStatus::Ok;
+    else
+      jr.status = job.started ? JobStatus::Interrupted : JobStatus::NotRun;
+  }
+  r.frames = run.items.size();
+  if (r.rendered >= 2 && run.lastWrite > run.firstWrite)
+    r.framesPerSecond = double(r.rendered - 1) / secondsBetween(run.firstWrite, run.lastWrite);
+  r.stopSignal = run.signals.received();
+  if (run.gpu.context.validation->total() > 0 && r.error.empty())
+    r.error = fmt::format("{} Vulkan validation messages (see above)",
+                          run.gpu.context.validation->total());
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  r.peakMemoryMiB = double(usage.ru_maxrss) / 1024.0; // KiB on Linux
+  r.seconds = secondsBetween(run.start, Clock::now());
+}
+
+// "batch: 2 of 3 jobs ok, 1 failed; 37 frames written in 3.2 s (11.4 frames/s)"
+std::string outcomeLine(const BatchReport &r) {
+  std::map<JobStatus, std::size_t> counts;
+  for (const JobReport &j : r.jobs) ++counts[j.status];
+  std::string line = fmt::format("batch: {} of {} job{} ok", counts[JobStatus::Ok], r.jobs.size(),
+                                 r.jobs.size() == 1 ? "" : "s");
+  for (JobStatus s : {JobStatus::Failed, JobStatus::Interrupted, JobStatus::NotRun})
+    if (counts[s]) line += fmt::format(", {} {}", counts[s], toString(s));
+  line += fmt::format("; {} frame{} written", r.rendered, r.rendered == 1 ? "" : "s");
+  if (r.resumed) line += fmt::format(", {} already complete", r.resumed);
+  line += fmt::format(" in {:.1f} s", r.seconds);
+  if (r.framesPerSecond > 0) line += fmt::format(" ({:.1f} frames/s)", r.framesPerSecond);
+  return line;
+}
+
+std::size_t framesToRender(const Run &run) {
+  std::size_t n = 0;
+  for (const JobRun &j : run.jobs) n += j.todo.size();
+  return n;
+}
+
+} // namespace
+
+const char *toString(JobStatus status) {
+  switch (status) {
+  case JobStatus::Ok:
+    return "ok";
+  case JobStatus::Failed:
+    return "failed";
+  case JobStatus::Interrupted:
+    return "interrupted";
+  case JobStatus::NotRun:
+    return "not_run";
+  }
+  return "unknown";
+}
+
+bool BatchReport::ok() const {
+  return error.empty() && stopSignal == 0 &&
+         std::all_of(jobs.begin(), jobs.end(),
+                     [](const JobReport &j) { return j.status == JobStatus::Ok; });
+}
+
+int BatchReport::exitStatus() const {
+  if (stopSignal) return 128 + stopSignal;
+  return ok() ? 0 : 1;
+}
+
+bool isCompleteOutput(const fs::path &path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0 || ec) return false;
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) {
+    OIIO::geterror(); // clear OpenImageIO's per-thread error
+    return false;
+  }
+  const bool hasPixels = in->spec().width > 0 && in->spec().height > 0;
+  in->close();
+  return hasPixels;
+}
+
+BatchReport runBatch(const JobFile &file, std::span<const WorkItem> items,
+                     const BatchOptions &options) {
+  Run run{.file = file, .items = items, .options = options, .signals = StopSignals(options.handleSignals)};
+  run.report.shard = options.shard;
+  planJobs(run);
+  run.progress = std::make_unique<BatchProgress>(options.progress, stderr, framesToRender(run));
+  run.progress->message(fmt::format(
+      "batch: {} frames to render in {} job{} (shard {}/{}){}", framesToRender(run),
+      run.jobs.size(), run.jobs.size() == 1 ? "" : "s", options.shard.index, options.shard.count,
+      run.report.resumed ? fmt::format(", {} already complete", run.report.resumed) : ""));
+  {
+    const unsigned threads = options.encoderThreads;
+    WorkerPool pool(threads, 2 * std::max(threads, 1u)); // frames waiting: at most 2 per encoder
+    for (std::size_t slot = 0; slot < run.jobs.size(); ++slot) {
+      JobRun &job = run.jobs[slot];
+      if (job.todo.empty()) continue; // every output complete already
+      if (run.stopRequested()) break;
+      run.progress->message(fmt::format("batch: {}: {} frame{}, {}", jobTitle(*job.job),
+                                        job.todo.size(), job.todo.size() == 1 ? "" : "s",
+                                        job.job->scene.string()));
+      {
+        std::lock_guard lock(run.mutex);
+        job.started = true;
+        job.start = job.end = Clock::now();
+      }
+      if (Result<void> ok = renderJob(run, slot, pool); !ok) {
+        run.progress->dropFrames(job.todo.size()); // it fails before its first frame
+        failJob(run, slot, ok.error().message);
+      }
+    }
+    pool.wait();
+  }
+  run.progress->finish();
+  finishReport(run);
+  run.progress->message(outcomeLine(run.report));
+  return std::move(run.report);
+}
+
+std::string batchSummaryJson(const JobFile &file, const BatchReport &r) {
+  using Json = nlohmann::ordered_json;
+  auto orNull = [](const std::string &s) { return s.empty() ? Json() : Json(s); };
+  Json jobs = Json::array();
+  for (const JobReport &j : r.jobs) {
+    const BatchJob &job = file.jobs.at(j.job);
+    jobs.push_back({{"index", j.job},
+                    {"job", job.label},
+                    {"scene", job.scene.string()},
+                    {"status", toString(j.status)},
+                    {"seconds", j.seconds},
+                    {"frames", j.frames},
+                    {"rendered", j.rendered},
+                    {"resumed", j.resumed},
+                    {"outputs", j.outputs},
+                    {"error", orNull(j.error)}});
+  }
+  const Json summary{
+      {"job_file", file.path.string()},
+      {"status", r.stopSignal ? "interrupted" : r.ok() ? "ok" : "failed"},
+      {"exit_status", r.exitStatus()},
+      {"shard", {{"index", r.shard.index}, {"count", r.shard.count}}},
+      {"frames", r.frames},
+      {"rendered", r.rendered},
+      {"resumed", r.resumed},
+      {"seconds", r.seconds},
+      {"seconds_to_first_frame", r.firstFrameSeconds ? Json(*r.firstFrameSeconds) : Json()},
+      {"frames_per_second", r.framesPerSecond},
+      {"peak_memory_mib", r.peakMemoryMiB},
+      {"error", orNull(r.error)},
+      {"jobs", jobs}};
+  return summary.dump(2) + "\n";
+}
+
+} // namespace sl

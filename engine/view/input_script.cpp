@@ -1,0 +1,89 @@
+#include "view/input_script.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace sl {
+
+namespace {
+
+bool isKnownKey(const std::string &k) {
+  static const char *kKeys[] = {"1", "2", "3", "r", "f", "p", "h",
+                                "w", "a", "s", "d", "q", "e", "ctrl+s"};
+  for (const char *known : kKeys)
+    if (k == known) return true;
+  return false;
+}
+
+} // namespace
+
+Result<std::vector<ScriptEvent>> parseInputScript(std::string_view text,
+                                                  const std::string &source) {
+  std::vector<ScriptEvent> events;
+  std::istringstream in{std::string(text)};
+  std::string raw;
+  for (std::uint32_t lineNo = 1; std::getline(in, raw); ++lineNo) {
+    if (const auto hash = raw.find('#'); hash != std::string::npos) raw.resize(hash);
+    std::istringstream line(raw);
+    std::string op;
+    if (!(line >> op)) continue;
+    auto bad = [&](const std::string &what) {
+      return Error{fmt::format("{}:{}: {}", source, lineNo, what)};
+    };
+    ScriptEvent e{.op = ScriptOp::Frames, .line = lineNo};
+    long n = 0;
+    if (op == "frames") {
+      if (!(line >> n) || n < 1 || n > 100000) return bad("frames: expected a count 1..100000");
+      e.count = std::uint32_t(n);
+    } else if (op == "key" || op == "hold") {
+      e.op = op == "key" ? ScriptOp::Key : ScriptOp::Hold;
+      if (!(line >> e.name) || !isKnownKey(e.name))
+        return bad(fmt::format("{}: expected a key (1 2 3 r f p h w a s d q e ctrl+s)", op));
+      if (e.op == ScriptOp::Hold) {
+        if (!(line >> n) || n < 1 || n > 100000) return bad("hold: expected KEY FRAMES");
+        e.count = std::uint32_t(n);
+      }
+    } else if (op == "drag") {
+      e.op = ScriptOp::Drag;
+      if (!(line >> e.name) || (e.name != "left" && e.name != "right" && e.name != "middle"))
+        return bad("drag: expected left, right or middle");
+      for (float &v : e.values)
+        if (!(line >> v)) return bad("drag: expected BUTTON X0 Y0 X1 Y1 [STEPS]");
+      if (line >> n) {
+        if (n < 1 || n > 10000) return bad("drag: STEPS must be 1..10000");
+        e.count = std::uint32_t(n);
+      }
+    } else if (op == "scroll") {
+      e.op = ScriptOp::Scroll;
+      if (!(line >> e.values[0])) return bad("scroll: expected DY");
+    } else if (op == "resize") {
+      e.op = ScriptOp::Resize;
+      if (!(line >> e.values[0] >> e.values[1]) || e.values[0] < 1 || e.values[1] < 1 ||
+          e.values[0] > 16384 || e.values[1] > 16384)
+        return bad("resize: expected W H in 1..16384");
+    } else if (op == "screenshot") {
+      e.op = ScriptOp::Screenshot;
+      if (!(line >> e.name)) return bad("screenshot: expected a file name");
+    } else {
+      return bad(fmt::format("unknown event '{}' (frames, key, hold, drag, scroll, resize, "
+                             "screenshot)",
+                             op));
+    }
+    std::string extra;
+    if (line >> extra) return bad(fmt::format("unexpected '{}' after the event", extra));
+    events.push_back(e);
+  }
+  return events;
+}
+
+Result<std::vector<ScriptEvent>> loadInputScript(const std::filesystem::path &path) {
+  std::ifstream file(path);
+  if (!file) return Error{fmt::format("{}: cannot open the input script", path.string())};
+  std::stringstream text;
+  text << file.rdbuf();
+  return parseInputScript(text.str(), path.string());
+}
+
+} // namespace sl

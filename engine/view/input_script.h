@@ -1,0 +1,36 @@
+#pragma once
+// The viewer's scripted input (docs/viewer.md): a text file, one event per line, '#' starts a
+// comment, blank lines are ignored. Coordinates in window pixels.
+//   frames N                  render N frames
+//   key NAME                  press and release a key: 1 2 3 r f p h, or ctrl+s
+//   hold NAME N               hold a key (w a s d q e: fly) for N frames
+//   drag BUTTON X0 Y0 X1 Y1 [STEPS]   BUTTON left|right|middle; the motion is spread over STEPS
+//                             frames (default 1)
+//   scroll DY                 mouse wheel, DY steps (positive: up, towards the target)
+//   resize W H                resize the window (the render follows the framebuffer)
+//   screenshot FILE           write the offscreen image (as `P`) to FILE
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.h"
+
+namespace sl {
+
+enum class ScriptOp { Frames, Key, Hold, Drag, Scroll, Resize, Screenshot };
+
+struct ScriptEvent {
+  ScriptOp op;
+  std::string name; // key name, drag button ("left", "right", "middle"), screenshot path
+  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h
+  std::uint32_t count = 1;        // frames, hold frames, drag steps
+  std::uint32_t line = 0;         // 1-based, for messages
+};
+
+// Messages: "FILE:LINE: problem".
+Result<std::vector<ScriptEvent>> parseInputScript(std::string_view text, const std::string &source);
+Result<std::vector<ScriptEvent>> loadInputScript(const std::filesystem::path &path);
+
+} // namespace sl

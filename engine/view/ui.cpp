@@ -1,0 +1,173 @@
+#include "view/ui.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <glm/gtc/type_ptr.hpp>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include "gpu/commands.h"
+#include "gpu/vk_check.h"
+
+namespace sl {
+
+namespace {
+
+void checkImguiVk(VkResult r) {
+  if (r != VK_SUCCESS) VK_CHECK(r);
+}
+
+void lightControls(Light &l, char &on) {
+  bool enabled = on != 0;
+  if (ImGui::Checkbox("on", &enabled)) on = enabled;
+  ImGui::ColorEdit3("ambient", glm::value_ptr(l.ambient), ImGuiColorEditFlags_Float);
+  if (l.type == LightType::Ambient) return;
+  ImGui::ColorEdit3("diffuse", glm::value_ptr(l.diffuse), ImGuiColorEditFlags_Float);
+  ImGui::ColorEdit3("specular", glm::value_ptr(l.specular), ImGuiColorEditFlags_Float);
+  if (l.type == LightType::Point || l.type == LightType::Spot)
+    ImGui::DragFloat3("position", glm::value_ptr(l.position), 0.05f);
+  if (l.type == LightType::Directional || l.type == LightType::Spot) {
+    glm::vec3 d = l.direction;
+    if (ImGui::DragFloat3("direction", glm::value_ptr(d), 0.01f) && glm::length(d) > 1e-4f)
+      l.direction = glm::normalize(d); // the model expects a unit vector
+  }
+  if (l.type == LightType::Point || l.type == LightType::Spot) {
+    glm::vec3 a = l.attenuation;
+    if (ImGui::DragFloat3("attenuation a b c", glm::value_ptr(a), 0.005f, 0.0f, 100.0f) &&
+        a.x >= 0 && a.y >= 0 && a.z >= 0 && a.x + a.y + a.z > 0)
+      l.attenuation = a; // a, b, c >= 0 with a positive sum (docs/scene-format.md)
+  }
+  if (l.type == LightType::Spot) {
+    ImGui::SliderFloat("cutoff (deg)", &l.cutoffDegrees, 0.0f, 180.0f);
+    ImGui::DragFloat("exponent", &l.exponent, 0.05f, 0.0f, 1000.0f);
+  }
+}
+
+void materialControls(Material &m) {
+  ImGui::ColorEdit3("ka", glm::value_ptr(m.ambient), ImGuiColorEditFlags_Float);
+  ImGui::ColorEdit3("kd", glm::value_ptr(m.diffuse), ImGuiColorEditFlags_Float);
+  ImGui::ColorEdit3("ks", glm::value_ptr(m.specular), ImGuiColorEditFlags_Float);
+  ImGui::DragFloat("shininess", &m.shininess, 0.5f, 0.0f, 10000.0f);
+  m.shininess = std::max(m.shininess, 0.0f);
+}
+
+} // namespace
+
+Overlay createOverlay(const GpuContext &c, const Window &window, const Swapchain &swapchain) {
+  Overlay o;
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8};
+  const VkDescriptorPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
+                                            .flags =
+                                                VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT,
+                                            .maxSets = 8,
+                                            .poolSizeCount = 1,
+                                            .pPoolSizes = &size};
+  VK_CHECK(vkCreateDescriptorPool(c.device, &poolInfo, nullptr, &o.pool));
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr; // no imgui.ini in the working directory
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForVulkan(window.window, true);
+  ImGui_ImplVulkan_InitInfo info{};
+  info.Instance = c.instance;
+  info.PhysicalDevice = c.physicalDevice;
+  info.Device = c.device;
+  info.QueueFamily = c.queueFamily;
+  info.Queue = c.queue;
+  info.DescriptorPool = o.pool;
+  info.MinImageCount = std::max<std::uint32_t>(swapchain.minImageCount, 2);
+  info.ImageCount =
+      std::max<std::uint32_t>(std::uint32_t(swapchain.images.size()), info.MinImageCount);
+  info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  info.CheckVkResultFn = checkImguiVk;
+  ImGui_ImplVulkan_Init(&info, swapchain.overlayPass);
+  VkCommandBuffer cmd = beginOneShot(c);
+  ImGui_ImplVulkan_CreateFontsTexture(cmd);
+  endOneShot(c, cmd);
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+  o.initialised = true;
+  return o;
+}
+
+void onSwapchainRecreated(const Swapchain &swapchain) {
+  ImGui_ImplVulkan_SetMinImageCount(std::max<std::uint32_t>(swapchain.minImageCount, 2));
+}
+
+void buildPanel(PanelState &s, bool visible) {
+  ImGui_ImplVulkan_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  if (visible) {
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(330, 420), ImGuiCond_FirstUseEver);
+    ImGui::Begin("shadelab (H hides)");
+    ImGui::Text("%s", s.device.c_str());
+    ImGui::Text("%ux%u, %llu triangles", s.extent.width, s.extent.height,
+                (unsigned long long)s.triangles);
+    ImGui::Text("GPU %.2f ms (timestamps)  CPU %.2f ms", s.gpuMs, s.cpuMs);
+    float maxMs = 1.0f;
+    for (float v : s.gpuHistoryMs) maxMs = std::max(maxMs, v);
+    ImGui::PlotLines("GPU ms", s.gpuHistoryMs.data(), int(kFrameHistory), int(s.historyNext),
+                     nullptr, 0.0f, maxMs * 1.1f, ImVec2(0, 50));
+    int method = s.shading->has_value() ? int(**s.shading) + 1 : 0;
+    ImGui::Text("shading (keys 1/2/3)");
+    ImGui::RadioButton("scene's", &method, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("flat", &method, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("Gouraud", &method, 2);
+    ImGui::SameLine();
+    ImGui::RadioButton("Phong", &method, 3);
+    *s.shading = method == 0 ? std::nullopt : std::optional(ShadingMethod(method - 1));
+    if (ImGui::CollapsingHeader("lights", ImGuiTreeNodeFlags_DefaultOpen))
+      for (std::size_t i = 0; i < s.scene->lights.size(); ++i) {
+        Light &l = s.scene->lights[i];
+        ImGui::PushID(int(i));
+        const std::string label =
+            fmt::format("{} ({})###light", l.name.empty() ? "light" : l.name, toString(l.type));
+        if (ImGui::TreeNode(label.c_str())) {
+          lightControls(l, (*s.lightOn)[i]);
+          ImGui::TreePop();
+        }
+        ImGui::PopID();
+      }
+    if (ImGui::CollapsingHeader("materials", ImGuiTreeNodeFlags_DefaultOpen))
+      for (std::size_t i = 0; i < s.scene->materials.size(); ++i) {
+        Material &m = s.scene->materials[i];
+        ImGui::PushID(int(1000 + i));
+        const std::string label =
+            fmt::format("{}###material", m.name.empty() ? "material" : m.name);
+        if (ImGui::TreeNode(label.c_str())) {
+          materialControls(m);
+          ImGui::TreePop();
+        }
+        ImGui::PopID();
+      }
+    if (!s.status.empty()) ImGui::TextWrapped("%s", s.status.c_str());
+    ImGui::End();
+  }
+  ImGui::Render();
+}
+
+bool panelWantsMouse() { return ImGui::GetIO().WantCaptureMouse; }
+bool panelWantsKeyboard() { return ImGui::GetIO().WantCaptureKeyboard; }
+
+void recordOverlay(VkCommandBuffer cmd) {
+  ImDrawData *data = ImGui::GetDrawData();
+  if (data && data->CmdListsCount > 0) ImGui_ImplVulkan_RenderDrawData(data, cmd);
+}
+
+void destroyOverlay(const GpuContext &c, Overlay &o) {
+  if (o.initialised) {
+    vkDeviceWaitIdle(c.device);
+    ImGui_ImplVulkan_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+  if (o.pool) vkDestroyDescriptorPool(c.device, o.pool, nullptr);
+  o = {};
+}
+
+} // namespace sl

@@ -1,0 +1,54 @@
+#pragma once
+// The Dear ImGui panel (imgui 1.86, GLFW + Vulkan backends compiled into shadelab_view).
+// The overlay is drawn into the swapchain image inside the swapchain's overlay render pass, after
+// the offscreen frame was blitted in; it is never part of a screenshot.
+// Editing a light or material value changes uniform or push-constant data only; switching a
+// light on or off changes the light counts and therefore selects another pipeline variant.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "gpu/context.h"
+#include "scene/scene.h"
+#include "view/swapchain.h"
+#include "view/window.h"
+
+namespace sl {
+
+inline constexpr std::size_t kFrameHistory = 120;
+
+// What the panel shows and edits.
+struct PanelState {
+  Scene *scene = nullptr;                          // lights, materials edited in place
+  std::vector<char> *lightOn = nullptr;            // one per scene light
+  std::optional<ShadingMethod> *shading = nullptr; // nullopt: each object's own method
+  std::array<float, kFrameHistory> gpuHistoryMs{}; // ring buffer
+  std::size_t historyNext = 0;
+  double gpuMs = 0, cpuMs = 0; // last frame: scene render (timestamps) and whole loop iteration
+  std::uint64_t triangles = 0;
+  VkExtent2D extent{};
+  std::string device;
+  std::string status; // last message (screenshot written, error)
+};
+
+struct Overlay {
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  bool initialised = false;
+};
+
+// Installs ImGui's GLFW callbacks, chaining to the ones the window already has.
+Overlay createOverlay(const GpuContext &c, const Window &window, const Swapchain &swapchain);
+void onSwapchainRecreated(const Swapchain &swapchain);
+// ImGui frame: new frame, the panel (when visible), render. Returns whether ImGui wants the
+// mouse or keyboard (the viewer then leaves those events to the panel).
+void buildPanel(PanelState &state, bool visible);
+bool panelWantsMouse();
+bool panelWantsKeyboard();
+void recordOverlay(VkCommandBuffer cmd); // inside the overlay render pass
+void destroyOverlay(const GpuContext &c, Overlay &overlay);
+
+} // namespace sl

@@ -1,0 +1,39 @@
+#pragma once
+// `shadelab view`: the interactive window (docs/viewer.md). Each frame renders the scene with
+// renderFrame into an offscreen target the size of the framebuffer (RGBA8 sRGB, the scene's MSAA
+// samples), blits it into the acquired swapchain image, draws the ImGui panel on top and
+// presents. Screenshots (P, --screenshot, the script's `screenshot`) are the offscreen target's
+// pixels — exactly what `shadelab render` writes at that size — never the panel.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "scene/scene.h"
+#include "view/input_script.h"
+
+namespace sl {
+
+struct ViewerOptions {
+  Scene scene;                          // validated; output size = initial window size
+  std::optional<ShadingMethod> shading; // initial override (keys 1/2/3 change it)
+  bool vsync = true;
+  bool ui = true;                   // panel visible at start (H toggles)
+  std::uint32_t frames = 0;         // > 0: exit after the script and this many frames
+  std::filesystem::path screenshot; // written before exiting in scripted mode
+  std::vector<ScriptEvent> script;  // replayed first, one frame per event step
+  std::string device;               // selector, as --device
+  bool validation = false;
+};
+
+struct ViewerSummary {
+  std::uint32_t frames = 0;
+  double medianGpuMs = 0, medianCpuMs = 0; // scene render (timestamps); whole loop iteration
+  std::uint32_t validationMessages = 0;
+};
+
+Result<ViewerSummary> runViewer(const ViewerOptions &options);
+
+} // namespace sl

@@ -1,0 +1,264 @@
+// `shadelab view`: the camera maths and the input-script parser (CPU), then the window end to end
+// under X11: screenshots equal `shadelab render`, keys 1/2/3 select each pipeline, a scripted
+// orbit changes the view, a resize keeps rendering, and a full scripted session reports no
+// validation message. When DISPLAY is unset the test starts its own Xvfb and stops it at the end.
+// Every viewer process runs with SHADELAB_VALIDATION=1, and any message makes it exit non-zero.
+#include <array>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "image/image_io.h"
+#include "view/camera_control.h"
+#include "view/input_script.h"
+
+namespace sl {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- CPU: camera controls and the script format ----
+
+Camera testCamera() { return Camera{.position = {0, 0, 5}, .target = {0, 0, 0}}; }
+
+TEST(ViewCamera, OrbitKeepsTheDistanceAndTurnsAboutUp) {
+  Camera c = testCamera();
+  orbitCamera(c, 90.0f / kOrbitDegreesPerPixel, 0.0f); // 90° to the right
+  EXPECT_NEAR(glm::length(c.position - c.target), 5.0f, 1e-4f);
+  EXPECT_NEAR(c.position.y, 0.0f, 1e-4f);
+  EXPECT_NEAR(std::abs(c.position.x), 5.0f, 1e-3f);
+  orbitCamera(c, 0.0f, 1000.0f); // far past the pole: clamped 1° short
+  EXPECT_NEAR(glm::length(c.position - c.target), 5.0f, 1e-3f);
+  EXPECT_LT(c.position.y, 5.0f);
+  EXPECT_NEAR(std::asin(c.position.y / 5.0f), glm::radians(89.0f), 1e-3f);
+}
+
+TEST(ViewCamera, PanMovesPositionAndTargetTogether) {
+  Camera c = testCamera();
+  panCamera(c, 100.0f, 0.0f, 200.0f);
+  EXPECT_LT(c.target.x, 0.0f); // the scene follows the cursor to the right
+  EXPECT_NEAR(c.position.x, c.target.x, 1e-5f);
+  // 100 px of 200 px at distance 5 with a 45° field: half the view height, 5·tan(22.5°).
+  EXPECT_NEAR(c.target.x, -5.0f * std::tan(glm::radians(22.5f)), 1e-4f);
+}
+
+TEST(ViewCamera, ZoomScalesTheDistanceAndFlyTranslates) {
+  Camera c = testCamera();
+  zoomCamera(c, 1.0f);
+  EXPECT_NEAR(c.position.z, 5.0f * kZoomStep, 1e-5f);
+  zoomCamera(c, -1.0f);
+  EXPECT_NEAR(c.position.z, 5.0f, 1e-4f);
+  flyCamera(c, {0, 0, 0.1f}); // forward by a tenth of the distance
+  EXPECT_NEAR(c.position.z, 4.5f, 1e-4f);
+  EXPECT_NEAR(c.target.z, -0.5f, 1e-4f);
+}
+
+TEST(ViewCamera, FrameFitsTheBoundingSphere) {
+  Scene s;
+  s.objects.push_back(Object{.mesh = {.type = MeshType::Sphere, .radius = 2.0f}});
+  s.objects.back().transform.position = {10, 0, 0};
+  const BoundingSphere b = sceneBounds(s);
+  EXPECT_NEAR(b.centre.x, 10.0f, 1e-3f);
+  EXPECT_NEAR(b.radius, 2.0f, 1e-2f);
+  Camera c = testCamera();
+  frameCamera(c, b, 2.0f);
+  EXPECT_EQ(c.target, b.centre);
+  EXPECT_NEAR(glm::length(c.position - c.target), 2.0f / std::sin(glm::radians(22.5f)), 0.05f);
+}
+
+TEST(ViewScript, ParsesEveryEventAndNamesTheLineOfAnError) {
+  Result<std::vector<ScriptEvent>> s =
+      parseInputScript("# comment\nframes 3\nkey 2\nhold w 4\ndrag left 10 0 60 0 5\nscroll -1.5\n"
+                       "resize 320 200\nscreenshot out.png\n\nkey ctrl+s\n",
+                       "s.txt");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->size(), 8u);
+  EXPECT_EQ((*s)[0].count, 3u);
+  EXPECT_EQ((*s)[2].op, ScriptOp::Hold);
+  EXPECT_EQ((*s)[3].values[2], 60.0f);
+  EXPECT_EQ((*s)[3].count, 5u);
+  EXPECT_EQ((*s)[4].values[0], -1.5f);
+  EXPECT_EQ((*s)[6].name, "out.png");
+  Result<std::vector<ScriptEvent>> bad = parseInputScript("frames 1\ndrag up 1 2 3 4\n", "s.txt");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message.rfind("s.txt:2: drag", 0), 0u) << bad.error().message;
+  EXPECT_FALSE(parseInputScript("jump 3\n", "s.txt").ok());
+  EXPECT_FALSE(parseInputScript("key x\n", "s.txt").ok());
+  EXPECT_FALSE(parseInputScript("frames 2 3\n", "s.txt").ok());
+}
+
+// ---- The window, under Xvfb when there is no display ----
+
+// Starts `Xvfb -displayfd` when DISPLAY is unset and stops it when the tests end.
+class XvfbEnvironment : public ::testing::Environment {
+public:
+  void SetUp() override {
+    if (std::getenv("DISPLAY")) return;
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    pid_ = fork();
+    ASSERT_GE(pid_, 0);
+    if (pid_ == 0) {
+      close(fds[0]);
+      const std::string fd = std::to_string(fds[1]);
+      std::freopen("/dev/null", "w", stderr);
+      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten",
+             "tcp", (char *)nullptr);
+      _exit(127);
+    }
+    close(fds[1]);
+    std::string number;
+    char ch;
+    while (read(fds[0], &ch, 1) == 1 && ch != '\n') number += ch;
+    close(fds[0]);
+    ASSERT_FALSE(number.empty()) << "Xvfb did not start (package xvfb)";
+    setenv("DISPLAY", (":" + number).c_str(), 1);
+  }
+  void TearDown() override {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+  }
+
+private:
+  pid_t pid_ = -1;
+};
+const auto *const kXvfb = ::testing::AddGlobalTestEnvironment(new XvfbEnvironment);
+
+struct ViewRun {
+  int status;
+  std::string output;
+};
+
+ViewRun shadelab(const std::string &args, const fs::path &cwd = {}) {
+  const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+  const std::string cmd = cd + "SHADELAB_VALIDATION=1 " SHADELAB_EXE " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
+  ViewRun r{-1, ""};
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
+    r.output.append(buf.data(), n);
+  const int raw = pclose(pipe.release());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
+  return r;
+}
+
+// Largest difference of any channel in 8-bit steps, or -1 when the sizes differ.
+int maxDifference(const fs::path &a, const fs::path &b) {
+  Result<ImageF> x = readImage(a, true), y = readImage(b, true);
+  if (!x.ok() || !y.ok() || x->width != y->width || x->height != y->height) return -1;
+  float worst = 0;
+  for (std::uint32_t j = 0; j < x->height; ++j)
+    for (std::uint32_t i = 0; i < x->width; ++i) {
+      const glm::vec4 d = glm::abs(x->at(i, j) - y->at(i, j));
+      worst = std::max({worst, d.r, d.g, d.b});
+    }
+  return int(std::lround(worst * 255.0f));
+}
+
+// The viewer's screenshot is `render`'s image: identical up to 1 step of 8-bit rounding.
+constexpr int kToleranceSteps = 1;
+
+class View : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) /
+          ("view_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  std::string scene = std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/default.json";
+  std::string size = "--size 240x100";
+  std::string render(const std::string &name, const std::string &args) {
+    const fs::path out = dir / name;
+    ViewRun r = shadelab("render " + scene + " " + size + " " + args + " -o " + out.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    return out.string();
+  }
+  std::string script(const std::string &text) {
+    const fs::path p = dir / "script.txt";
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  ViewRun view(const std::string &args) {
+    return shadelab("view " + scene + " " + size + " " + args);
+  }
+  fs::path dir;
+};
+
+TEST_F(View, ScreenshotAfterNFramesEqualsRender) {
+  const fs::path shot = dir / "view.png";
+  ViewRun r = view("--frames 3 --screenshot " + shot.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("4 frames"), std::string::npos) << r.output;
+  const std::string expected = render("render.png", "");
+  EXPECT_LE(maxDifference(shot, expected), kToleranceSteps);
+  EXPECT_GE(maxDifference(shot, expected), 0) << "sizes differ";
+}
+
+TEST_F(View, Keys123SelectFlatGouraudPhongAndOrbitChangesTheView) {
+  const std::string s =
+      script("frames 2\nkey 1\nscreenshot " + (dir / "k1.png").string() + "\nkey 2\nscreenshot " +
+             (dir / "k2.png").string() + "\nkey 3\nscreenshot " + (dir / "k3.png").string() +
+             "\ndrag left 10 0 70 0 3\nscreenshot " + (dir / "orbit.png").string() + "\n");
+  ViewRun r = view("--script " + s);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const char *methods[] = {"flat", "gouraud", "phong"};
+  for (int k = 0; k < 3; ++k) {
+    const std::string expected =
+        render(std::string(methods[k]) + ".png", std::string("--shading ") + methods[k]);
+    const fs::path shot = dir / ("k" + std::to_string(k + 1) + ".png");
+    const int d = maxDifference(shot, expected);
+    EXPECT_GE(d, 0) << methods[k];
+    EXPECT_LE(d, kToleranceSteps) << methods[k];
+  }
+  EXPECT_GT(maxDifference(dir / "k1.png", dir / "k3.png"), 8) << "flat and Phong look the same";
+  EXPECT_GT(maxDifference(dir / "k3.png", dir / "orbit.png"), 32) << "the orbit drag did nothing";
+}
+
+TEST_F(View, ResizeKeepsRenderingAtTheNewSize) {
+  const std::string s = script("frames 2\nresize 160 120\nframes 3\nscreenshot " +
+                               (dir / "resized.png").string() + "\nresize 300 90\nframes 2\n");
+  ViewRun r = view("--script " + s);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("validation"), std::string::npos) << r.output;
+  size = "--size 160x120";
+  const std::string expected = render("render160.png", "");
+  EXPECT_LE(maxDifference(dir / "resized.png", expected), kToleranceSteps);
+  EXPECT_GE(maxDifference(dir / "resized.png", expected), 0) << "sizes differ";
+}
+
+TEST_F(View, FullScriptedSessionReportsNoValidationMessage) {
+  const std::string s = script("frames 2\nkey 1\nkey 2\nkey 3\ndrag left 0 0 40 20 2\n"
+                               "drag right 0 0 10 5\ndrag middle 0 0 -5 5\nscroll 2\nscroll -1\n"
+                               "hold w 3\nhold a 2\nhold e 2\nkey f\nkey r\nkey p\nkey h\n"
+                               "frames 1\nkey h\nresize 200 80\nframes 2\nkey ctrl+s\n"
+                               "screenshot " +
+                               (dir / "float.exr").string() + "\n");
+  ViewRun r = shadelab(
+      "view " + scene + " " + size + " --samples 4 --no-vsync --script " + s + " --frames 2", dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("validation"), std::string::npos) << r.output;
+  Result<ImageF> exr = readImage(dir / "float.exr");
+  ASSERT_TRUE(exr.ok()) << exr.error().message;
+  EXPECT_EQ(exr->width, 200u);
+  EXPECT_TRUE(fs::exists(dir / "default-view-1.png")) << "P wrote no screenshot";
+}
+
+TEST_F(View, BadScriptFailsWithTheLine) {
+  ViewRun r = view("--script " + script("frames 1\nwiggle\n"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("script.txt:2: unknown event 'wiggle'"), std::string::npos) << r.output;
+}
+
+} // namespace
+} // namespace sl

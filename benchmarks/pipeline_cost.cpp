@@ -90,26 +90,31 @@ int main(int argc, char **argv) {
   std::printf("device: %s\n", context->chosen.name.c_str());
   std::printf("%ux%u, %s target, %d point lights, median GPU ms of %d frames (3 warm-up)\n", width,
               height, format == ColorFormat::Float32 ? "RGBA32F" : "RGBA8 sRGB", lights, frames);
-  std::printf("%-10s %9s %9s %9s %9s %9s   %7s %7s %7s\n", "sphere", "triangles", "constant",
-              "flat", "gouraud", "phong", "flat/c", "gour/c", "phong/c");
+  std::printf("%-10s %9s %9s %9s %9s %9s %9s   %7s %7s %7s %8s\n", "sphere", "triangles",
+              "constant", "flat", "gouraud", "phong", "phong+fx", "flat/c", "gour/c", "phong/c",
+              "fx/phong");
   for (auto [seg, rings] : meshes) {
     Scene scene = sphereScene(seg, rings, lights);
     GpuScene gpuScene = uploadScene(*renderer, scene);
-    double ms[4];
-    const FrameOptions options[4] = {{.constantColor = true, .readback = false},
-                                     {.shading = ShadingMethod::Flat, .readback = false},
-                                     {.shading = ShadingMethod::Gouraud, .readback = false},
-                                     {.shading = ShadingMethod::Phong, .readback = false}};
-    for (int k = 0; k < 4; ++k) {
+    // phong+fx: the same frame with the environment code compiled in and unused (weights 0), the
+    // cost the on-demand variants avoid.
+    double ms[5];
+    const FrameOptions options[5] = {
+        {.constantColor = true, .readback = false},
+        {.shading = ShadingMethod::Flat, .readback = false},
+        {.shading = ShadingMethod::Gouraud, .readback = false},
+        {.shading = ShadingMethod::Phong, .readback = false},
+        {.shading = ShadingMethod::Phong, .readback = false, .compileAllEffects = true}};
+    for (int k = 0; k < 5; ++k) {
       for (int w = 0; w < 3; ++w) renderFrame(*renderer, gpuScene, scene, target, options[k]);
       std::vector<double> t;
       for (int f = 0; f < frames; ++f)
         t.push_back(renderFrame(*renderer, gpuScene, scene, target, options[k]).gpuMs);
       ms[k] = median(t);
     }
-    std::printf("%4ux%-5u %9llu %9.2f %9.2f %9.2f %9.2f   %7.2f %7.2f %7.2f\n", seg, rings,
-                (unsigned long long)gpuScene.triangleCount, ms[0], ms[1], ms[2], ms[3],
-                ms[1] / ms[0], ms[2] / ms[0], ms[3] / ms[0]);
+    std::printf("%4ux%-5u %9llu %9.2f %9.2f %9.2f %9.2f %9.2f   %7.2f %7.2f %7.2f %8.2f\n", seg,
+                rings, (unsigned long long)gpuScene.triangleCount, ms[0], ms[1], ms[2], ms[3],
+                ms[4], ms[1] / ms[0], ms[2] / ms[0], ms[3] / ms[0], ms[4] / ms[3]);
     destroyGpuScene(*renderer, gpuScene);
   }
   destroyOffscreenTarget(*context, target);

@@ -25,7 +25,7 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
           .colorFormat = format,
           .naive = o.naive,
           .samples = samples,
-          .environment = environment && kind != PipelineKind::Constant};
+          .environment = (environment || o.compileAllEffects) && kind != PipelineKind::Constant};
 }
 
 void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,

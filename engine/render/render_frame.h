@@ -17,6 +17,9 @@ struct FrameOptions {
   std::optional<ShadingMethod> shading; // overrides every object's method
   bool constantColor = false;           // draw everything with the Constant (unlit) pipeline
   bool readback = true;                 // copy the colour into the target's readback buffer
+  // Benchmarks only: compile the environment code into every pipeline, whether or not a material
+  // uses it (the "everything compiled in, disabled at run time" comparison of docs/benchmarks.md).
+  bool compileAllEffects = false;
   std::uint32_t naive = 0; // gpu::kNaive* bits: negative controls for the checker's tests
 };
 

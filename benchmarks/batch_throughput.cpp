@@ -8,6 +8,7 @@
 //   - the time to the first frame written (device, pipelines, first render and encode).
 // Prints numbers, asserts nothing (machines are shared and noisy).
 //   batch_throughput [--frames N] [--long N] [--size WxH] [--jobs K] [--dir DIR] [--keep]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,7 +29,7 @@ struct Options {
   int frames = 120;
   int longFrames = 1200;
   std::string size = "1280x720";
-  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  unsigned jobs = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   fs::path dir = fs::temp_directory_path() / "shadelab_batch_throughput";
   bool keep = false;
 };
@@ -77,10 +78,9 @@ BatchRun batch(const Options &o, int frames, unsigned jobs, const std::string &t
 // `render --frames N`: frames per second from the median CPU time of a frame.
 double renderRate(const Options &o) {
   fs::create_directories(o.dir);
-  const std::string out =
-      run(SHADELAB_EXE " render " + std::string(SHADELAB_SOURCE_DIR) +
-          "/data/scenes/default.json --size " + o.size + " --frames " + std::to_string(o.frames) +
-          " -o " + (o.dir / "render.png").string());
+  const std::string out = run(SHADELAB_EXE " render " + std::string(SHADELAB_SOURCE_DIR) +
+                              "/data/scenes/default.json --size " + o.size + " --frames " +
+                              std::to_string(o.frames) + " -o " + (o.dir / "render.png").string());
   const char *at = std::strstr(out.c_str(), "cpu median ");
   double ms = 0;
   if (!at || std::sscanf(at, "cpu median %lf ms", &ms) != 1 || ms <= 0) {
@@ -111,12 +111,18 @@ int main(int argc, char **argv) {
       }
       return std::string(argv[++i]);
     };
-    if (a == "--frames") o.frames = std::stoi(next());
-    else if (a == "--long") o.longFrames = std::stoi(next());
-    else if (a == "--size") o.size = next();
-    else if (a == "--jobs") o.jobs = unsigned(std::stoul(next()));
-    else if (a == "--dir") o.dir = next();
-    else if (a == "--keep") o.keep = true;
+    if (a == "--frames")
+      o.frames = std::stoi(next());
+    else if (a == "--long")
+      o.longFrames = std::stoi(next());
+    else if (a == "--size")
+      o.size = next();
+    else if (a == "--jobs")
+      o.jobs = unsigned(std::stoul(next()));
+    else if (a == "--dir")
+      o.dir = next();
+    else if (a == "--keep")
+      o.keep = true;
     else {
       std::fprintf(stderr, "usage: batch_throughput [--frames N] [--long N] [--size WxH] "
                            "[--jobs K] [--dir DIR] [--keep]\n");

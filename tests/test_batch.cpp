@@ -38,7 +38,8 @@ const std::string kScenes = std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/";
 // The issue's example, with its scene paths made absolute.
 const std::string kExample = R"({ "jobs": [
     // a comment: job files are JSON with comments
-    { "scene": ")" + kScenes + R"(default.json", "output": "out/{job}_{shading}_{frame:04}.png",
+    { "scene": ")" + kScenes +
+                             R"(default.json", "output": "out/{job}_{shading}_{frame:04}.png",
       "shading": ["flat", "gouraud", "phong"], "size": [640, 480],
       "turntable": { "frames": 12, "axis": [0, 1, 0] } },
     { "scene": "models/b.glb", "output": "out/b.exr" } ] })";
@@ -133,7 +134,8 @@ TEST(JobFile, ErrorsAreOneLineNamingTheFileAndField) {
       {R"({ "jobs": [ { )" + s +
            R"(, "output": "{frame}.png", "turntable": { "frames": 2 }, "camera_path": [{}] } ] })",
        "jobs.json: jobs[0].camera_path: a job has either a turntable or a camera path, not both"},
-      {R"({ "jobs": [ { )" + s + R"(, "output": "a.png" }, { )" + s + R"(, "output": "a.png" } ] })",
+      {R"({ "jobs": [ { )" + s + R"(, "output": "a.png" }, { )" + s +
+           R"(, "output": "a.png" } ] })",
        "jobs.json: jobs[1].output: 'a.png' is also an output of jobs[0]"},
       {R"({ "jobs": [ { "name": "a/b", )" + s + R"(, "output": "a.png" } ] })",
        "jobs.json: jobs[0].name: 'a/b': names may hold only"},
@@ -142,7 +144,8 @@ TEST(JobFile, ErrorsAreOneLineNamingTheFileAndField) {
   };
   for (const auto &[text, expected] : cases) {
     const std::string message = parseError(text);
-    EXPECT_EQ(message.rfind(expected, 0), 0u) << "got:      " << message << "\nexpected: " << expected;
+    EXPECT_EQ(message.rfind(expected, 0), 0u)
+        << "got:      " << message << "\nexpected: " << expected;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
 }
@@ -236,9 +239,8 @@ TEST(JobScene, CameraPathInterpolatesLinearlyFromFirstToLastKey) {
 class JobSceneFiles : public ::testing::Test {
 protected:
   Result<JobScene> prepare(const std::string &jobFields) {
-    const std::string text =
-        R"({ "jobs": [ { "scene": ")" + kScenes + R"(default.json", "output": "{frame}.png", )" +
-        jobFields + " } ] }";
+    const std::string text = R"({ "jobs": [ { "scene": ")" + kScenes +
+                             R"(default.json", "output": "{frame}.png", )" + jobFields + " } ] }";
     Result<JobFile> f = parseJobFile(text, "jobs.json");
     if (!f) return f.error();
     file = *f;
@@ -270,6 +272,26 @@ TEST_F(JobSceneFiles, OverridesReplaceOnlyWhatTheyName) {
   EXPECT_NE(js->cameras[1].position, js->cameras[0].position);
 }
 
+TEST_F(JobSceneFiles, MaterialOverridesKeepEveryFieldTheyDoNotName) {
+  // The overrides patch the scene file's JSON, so fields beyond the Phong ones (here the
+  // environment's reflect and refract) survive.
+  const std::string text = R"({ "jobs": [ { "scene": ")" + kScenes +
+                           R"(environment.json", "output": "e.png",
+      "materials": { "glass": { "diffuse": [0.5, 0, 0] }, "default": { "diffuse": [0, 1, 0] } } } ] })";
+  Result<JobFile> f = parseJobFile(text, "jobs.json");
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  Result<JobScene> js = prepareJobScene(*f, f->jobs[0]);
+  ASSERT_TRUE(js.ok()) << js.error().message;
+  const auto glass = std::find_if(js->scene.materials.begin(), js->scene.materials.end(),
+                                  [](const Material &m) { return m.name == "glass"; });
+  ASSERT_NE(glass, js->scene.materials.end());
+  EXPECT_EQ(glass->diffuse, glm::vec3(0.5f, 0, 0));
+  EXPECT_FLOAT_EQ(glass->reflect, 1.0f);
+  EXPECT_FLOAT_EQ(glass->refractAmount, 0.9f);
+  EXPECT_TRUE(glass->fresnel);
+  EXPECT_EQ(js->scene.source, fs::path(kScenes + "environment.json"));
+}
+
 TEST_F(JobSceneFiles, OverrideErrorsNameTheJobField) {
   const std::pair<std::string, std::string> cases[] = {
       {R"("materials": { "shiny_rd": { "diffuse": [0, 0, 1] } })",
@@ -291,8 +313,8 @@ TEST_F(JobSceneFiles, OverrideErrorsNameTheJobField) {
 }
 
 TEST(JobScene, GltfScenesFailAsAJobWithAClearMessage) {
-  Result<JobFile> f = parseJobFile(R"({ "jobs": [ { "scene": "models/b.glb", "output": "b.exr" } ] })",
-                                   "jobs.json");
+  Result<JobFile> f = parseJobFile(
+      R"({ "jobs": [ { "scene": "models/b.glb", "output": "b.exr" } ] })", "jobs.json");
   ASSERT_TRUE(f.ok());
   Result<JobScene> js = prepareJobScene(*f, f->jobs[0]);
   ASSERT_FALSE(js.ok());
@@ -343,8 +365,7 @@ class BatchCli : public ::testing::Test {
 protected:
   void SetUp() override {
     dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) /
-          ("batch_" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("batch_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -370,7 +391,8 @@ protected:
 TEST_F(BatchCli, BrokenJobIsReportedTheOthersRenderAndResumeRendersNothingNew) {
   write("bad.json", R"({ "lights": [ { "type": "point", "attenuation": [0, 0, 0] } ] })");
   const fs::path jobs = write("jobs.json", R"({ "jobs": [
-      { "name": "spin", "scene": ")" + kScenes + R"(default.json", "size": [64, 48],
+      { "name": "spin", "scene": ")" + kScenes +
+                                               R"(default.json", "size": [64, 48],
         "output": "out/{job}_{shading}_{frame:02}.png", "shading": ["flat", "phong"],
         "turntable": { "frames": 3 } },
       { "name": "broken", "scene": "bad.json", "output": "out/broken.png" },
@@ -383,10 +405,9 @@ TEST_F(BatchCli, BrokenJobIsReportedTheOthersRenderAndResumeRendersNothingNew) {
                           ": lights[0].attenuation"),
             std::string::npos)
       << r.output;
-  const std::set<std::string> expected = {"spin_flat_00.png",  "spin_flat_01.png",
-                                          "spin_flat_02.png",  "spin_phong_00.png",
-                                          "spin_phong_01.png", "spin_phong_02.png",
-                                          "2_lecture.exr"};
+  const std::set<std::string> expected = {
+      "spin_flat_00.png",  "spin_flat_01.png",  "spin_flat_02.png", "spin_phong_00.png",
+      "spin_phong_01.png", "spin_phong_02.png", "2_lecture.exr"};
   EXPECT_EQ(files(dir / "out"), expected) << "no temporary or partial files either";
   Json s = summary(dir / "s1.json");
   ASSERT_TRUE(s.is_object());
@@ -420,11 +441,14 @@ TEST_F(BatchCli, BrokenJobIsReportedTheOthersRenderAndResumeRendersNothingNew) {
 }
 
 TEST_F(BatchCli, ShardsRenderDisjointSlicesThatTogetherAreTheWholeBatch) {
-  const fs::path jobs = write("jobs.json", R"({ "jobs": [
-      { "scene": ")" + kScenes + R"(default.json", "size": [32, 24],
+  const fs::path jobs =
+      write("jobs.json", R"({ "jobs": [
+      { "scene": ")" + kScenes +
+                             R"(default.json", "size": [32, 24],
         "output": "{shading}_{frame}.png", "shading": ["gouraud", "phong"],
         "turntable": { "frames": 3 } },
-      { "scene": ")" + kScenes + R"(lecture_example.json", "size": [32, 24], "output": "l.png" } ] })");
+      { "scene": ")" + kScenes +
+                             R"(lecture_example.json", "size": [32, 24], "output": "l.png" } ] })");
   CliRun all = shadelab("batch " + jobs.string() + " --list --out " + (dir / "all").string());
   ASSERT_EQ(all.status, 0) << all.output;
   std::set<std::string> unsharded;
@@ -453,6 +477,8 @@ TEST_F(BatchCli, TurntableFramesDifferAndFrameZeroIsTheRenderOfTheSceneCamera) {
   CliRun r = shadelab("batch " + jobs.string() + " --progress none --summary " +
                       (dir / "s.json").string());
   ASSERT_EQ(r.status, 0) << r.output;
+  const std::size_t pipelines = summary(dir / "s.json")["pipelines"]["created"];
+  EXPECT_GE(pipelines, 1u);
   r = shadelab("render " + kScenes + "default.json --size 64x48 --shading phong -o " +
                (dir / "render.png").string());
   ASSERT_EQ(r.status, 0) << r.output;
@@ -467,6 +493,15 @@ TEST_F(BatchCli, TurntableFramesDifferAndFrameZeroIsTheRenderOfTheSceneCamera) {
   EXPECT_TRUE(frames[0].pixels == single->pixels) << "frame 0 must equal `render` exactly";
   EXPECT_FALSE(frames[0].pixels == frames[1].pixels);
   EXPECT_FALSE(frames[1].pixels == frames[2].pixels);
+
+  // Pipelines are created for the first frame only: a longer turntable creates no more.
+  const fs::path longer = write("longer.json", R"({ "jobs": [
+      { "scene": ")" + kScenes + R"(default.json", "size": [64, 48], "shading": "phong",
+        "output": "long/{frame}.png", "turntable": { "frames": 12 } } ] })");
+  r = shadelab("batch " + longer.string() + " --progress none --summary " +
+               (dir / "s12.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(summary(dir / "s12.json")["pipelines"]["created"], pipelines);
 }
 
 TEST_F(BatchCli, JobsSharingASceneKeepTheirOwnOverrides) {
@@ -493,9 +528,8 @@ TEST_F(BatchCli, SigintStopsAfterTheFramesInFlightLeavingOnlyCompleteFiles) {
         "output": "out/f_{frame:05}.png", "turntable": { "frames": 20000 } } ] })");
   const std::string exe = SHADELAB_EXE, log = (dir / "log.txt").string();
   const std::string summaryPath = (dir / "s.json").string();
-  std::vector<std::string> args = {exe,        "batch",    jobs.string(), "--progress",
-                                   "log",      "--jobs",   "2",           "--summary",
-                                   summaryPath};
+  std::vector<std::string> args = {exe,      "batch", jobs.string(), "--progress", "log",
+                                   "--jobs", "2",     "--summary",   summaryPath};
   std::vector<char *> argv;
   for (std::string &a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -23,7 +23,7 @@ struct BatchCommandOptions {
   std::string jobFile;
   std::string out;
   std::string shard;
-  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  unsigned jobs = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   bool resume = false;
   bool failFast = false;
   bool list = false;
@@ -41,8 +41,8 @@ ProgressStyle progressStyle(const std::string &name) {
 
 // Written beside the final name and renamed, like the images.
 Result<void> writeSummary(const fs::path &path, const std::string &text) {
-  const fs::path tmp = path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(),
-                                                        ::getpid());
+  const fs::path tmp =
+      path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
@@ -54,7 +54,8 @@ Result<void> writeSummary(const fs::path &path, const std::string &text) {
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) return Error{fmt::format("{}: cannot write the summary: {}", path.string(), ec.message())};
+  if (ec)
+    return Error{fmt::format("{}: cannot write the summary: {}", path.string(), ec.message())};
   return {};
 }
 
@@ -112,7 +113,7 @@ Command addBatchCommand(CLI::App &app) {
                   "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT or $JOB_COMPLETION_INDEX/N");
   cmd->add_option("--jobs", o->jobs,
                   "encoder threads that write images while the next frame renders; 0 encodes "
-                  "serially on the render thread (default: the number of CPU threads)")
+                  "serially on the render thread (default: the number of CPU threads, at most 8)")
       ->check(CLI::Range(0, 256));
   cmd->add_flag("--resume", o->resume, "skip outputs that already exist and are complete");
   cmd->add_flag("--fail-fast", o->failFast,

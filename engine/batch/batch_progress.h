@@ -19,9 +19,9 @@ class BatchProgress {
 public:
   BatchProgress(ProgressStyle style, std::FILE *out, std::size_t total);
   void frameDone();
-  void dropFrames(std::size_t n);         // frames that will not be rendered (their job failed)
+  void dropFrames(std::size_t n);        // frames that will not be rendered (their job failed)
   void message(const std::string &line); // one line, printed above the bar
-  void finish();                          // the final bar (or line); then only messages
+  void finish();                         // the final bar (or line); then only messages
 
 private:
   using Clock = std::chrono::steady_clock;

@@ -66,7 +66,8 @@ public:
 
 private:
   bool installed_;
-  struct sigaction oldInt_ {}, oldTerm_ {};
+  struct sigaction oldInt_ {
+  }, oldTerm_{};
 };
 
 // ---- the GPU, created on first use and torn down in one place ----------------------------------
@@ -341,6 +342,10 @@ void finishReport(Run &run) {
   if (run.gpu.context.validation->total() > 0 && r.error.empty())
     r.error = fmt::format("{} Vulkan validation messages (see above)",
                           run.gpu.context.validation->total());
+  r.pipelinesCreated = run.gpu.renderer.creations.size();
+  r.pipelineCacheHits = std::size_t(
+      std::count_if(run.gpu.renderer.creations.begin(), run.gpu.renderer.creations.end(),
+                    [](const PipelineCreation &c) { return c.cacheHit; }));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   r.peakMemoryMiB = double(usage.ru_maxrss) / 1024.0; // KiB on Linux
@@ -410,7 +415,10 @@ bool isCompleteOutput(const fs::path &path) {
 
 BatchReport runBatch(const JobFile &file, std::span<const WorkItem> items,
                      const BatchOptions &options) {
-  Run run{.file = file, .items = items, .options = options, .signals = StopSignals(options.handleSignals)};
+  Run run{.file = file,
+          .items = items,
+          .options = options,
+          .signals = StopSignals(options.handleSignals)};
   run.report.shard = options.shard;
   planJobs(run);
   run.progress = std::make_unique<BatchProgress>(options.progress, stderr, framesToRender(run));
@@ -465,7 +473,9 @@ std::string batchSummaryJson(const JobFile &file, const BatchReport &r) {
   }
   const Json summary{
       {"job_file", file.path.string()},
-      {"status", r.stopSignal ? "interrupted" : r.ok() ? "ok" : "failed"},
+      {"status", r.stopSignal ? "interrupted"
+                 : r.ok()     ? "ok"
+                              : "failed"},
       {"exit_status", r.exitStatus()},
       {"shard", {{"index", r.shard.index}, {"count", r.shard.count}}},
       {"frames", r.frames},
@@ -475,6 +485,7 @@ std::string batchSummaryJson(const JobFile &file, const BatchReport &r) {
       {"seconds_to_first_frame", r.firstFrameSeconds ? Json(*r.firstFrameSeconds) : Json()},
       {"frames_per_second", r.framesPerSecond},
       {"peak_memory_mib", r.peakMemoryMiB},
+      {"pipelines", {{"created", r.pipelinesCreated}, {"from_cache", r.pipelineCacheHits}}},
       {"error", orNull(r.error)},
       {"jobs", jobs}};
   return summary.dump(2) + "\n";

@@ -42,12 +42,12 @@ const char *toString(JobStatus status); // "ok", "failed", "interrupted", "not_r
 struct JobReport {
   std::uint32_t job = 0; // index into JobFile::jobs
   JobStatus status = JobStatus::NotRun;
-  double seconds = 0;                // from its start to its last file written
-  std::uint32_t frames = 0;          // its work items in this batch
-  std::uint32_t rendered = 0;        // files written by this run
-  std::uint32_t resumed = 0;         // skipped: already complete (--resume)
-  std::vector<std::string> outputs;  // its complete outputs, in work-item order
-  std::string error;                 // the first error; empty when none
+  double seconds = 0;               // from its start to its last file written
+  std::uint32_t frames = 0;         // its work items in this batch
+  std::uint32_t rendered = 0;       // files written by this run
+  std::uint32_t resumed = 0;        // skipped: already complete (--resume)
+  std::vector<std::string> outputs; // its complete outputs, in work-item order
+  std::string error;                // the first error; empty when none
 };
 
 struct BatchReport {
@@ -56,11 +56,13 @@ struct BatchReport {
   std::size_t frames = 0, rendered = 0, resumed = 0;
   double seconds = 0;                      // the whole run
   std::optional<double> firstFrameSeconds; // from the start to the first file written
-  double framesPerSecond = 0; // steady state: files after the first, over the time from the
-                              // first file written to the last (start-up excluded)
-  double peakMemoryMiB = 0;                // getrusage: the process's peak resident set
-  int stopSignal = 0;                      // SIGINT or SIGTERM if one stopped the batch
-  std::string error;                       // a failure of the batch as a whole (no device)
+  double framesPerSecond = 0;        // steady state: files after the first, over the time from the
+                                     // first file written to the last (start-up excluded)
+  double peakMemoryMiB = 0;          // getrusage: the process's peak resident set
+  std::size_t pipelinesCreated = 0;  // pipeline variants the renderer created, in all
+  std::size_t pipelineCacheHits = 0; // ... of which the on-disk pipeline cache provided
+  int stopSignal = 0;                // SIGINT or SIGTERM if one stopped the batch
+  std::string error;                 // a failure of the batch as a whole (no device)
 
   bool ok() const; // every job ok and no batch error
   // 0 when ok, 128 + signal when a signal stopped the batch, else 1.

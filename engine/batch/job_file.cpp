@@ -62,7 +62,8 @@ public:
       frames_.pop_back();
     } else if (event == E::key) {
       frames_.back().key = parsed.get<std::string>();
-      if (!frames_.back().keys.insert(frames_.back().key).second) fail(current(), "duplicate field");
+      if (!frames_.back().keys.insert(frames_.back().key).second)
+        fail(current(), "duplicate field");
     } else if (event == E::value) {
       started();
     }
@@ -120,7 +121,9 @@ std::optional<Node> member(const Node &object, std::string_view key) {
   return Node{&*it, keyPath(object.path, key)};
 }
 
-Node element(const Node &array, std::size_t i) { return Node{&(*array)[i], indexPath(array.path, i)}; }
+Node element(const Node &array, std::size_t i) {
+  return Node{&(*array)[i], indexPath(array.path, i)};
+}
 
 void expectObject(const Node &n) {
   if (!n->is_object()) fail(n.path, "must be an object, got " + describe(*n));
@@ -131,9 +134,8 @@ void checkFields(const Node &object, Fields allowed) {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
     std::string expected;
     for (std::string_view a : allowed) expected += (expected.empty() ? "" : ", ") + std::string(a);
-    fail(keyPath(object.path, it.key()),
-         fmt::format("unknown field{}; expected one of: {}", spellingHint(it.key(), allowed),
-                     expected));
+    fail(keyPath(object.path, it.key()), fmt::format("unknown field{}; expected one of: {}",
+                                                     spellingHint(it.key(), allowed), expected));
   }
 }
 
@@ -201,7 +203,8 @@ OutputPattern parsePattern(const Node &n) {
       literal += t[i++];
       continue;
     }
-    if (t[i] == '}') fail(n.path, fmt::format("unmatched '}}' at character {}; write '}}}}'", i + 1));
+    if (t[i] == '}')
+      fail(n.path, fmt::format("unmatched '}}' at character {}; write '}}}}'", i + 1));
     if (t[i] != '{') {
       literal += t[i];
       continue;
@@ -214,11 +217,12 @@ OutputPattern parsePattern(const Node &n) {
     const std::string name = body.substr(0, colon);
     OutputPattern::Part part{placeholderField(name), {}, 0};
     if (part.field == OutputPattern::Field::Literal)
-      fail(n.path, fmt::format("unknown placeholder {{{}}}{}; expected {{job}}, {{index}}, "
-                               "{{scene}}, {{shading}} or {{frame}}",
-                               name, spellingHint(name, std::array<std::string_view, 5>{
-                                                            "job", "index", "scene", "shading",
-                                                            "frame"})));
+      fail(n.path,
+           fmt::format("unknown placeholder {{{}}}{}; expected {{job}}, {{index}}, "
+                       "{{scene}}, {{shading}} or {{frame}}",
+                       name,
+                       spellingHint(name, std::array<std::string_view, 5>{"job", "index", "scene",
+                                                                          "shading", "frame"})));
     if (colon != std::string::npos) {
       const std::string spec = body.substr(colon + 1);
       const bool digits = spec.size() >= 2 && spec.size() <= 3 && spec[0] == '0' &&
@@ -243,8 +247,8 @@ OutputPattern parsePattern(const Node &n) {
 
 constexpr std::string_view kFileFields[] = {"comment", "jobs"};
 constexpr std::string_view kJobFields[] = {
-    "name",     "comment", "scene",  "output",    "shading",     "size",   "samples",
-    "linear",   "camera",  "lights", "materials", "turntable", "camera_path", "frames"};
+    "name",   "comment", "scene",  "output",    "shading",   "size",        "samples",
+    "linear", "camera",  "lights", "materials", "turntable", "camera_path", "frames"};
 constexpr std::string_view kTurntableFields[] = {"frames", "axis", "degrees"};
 constexpr std::string_view kCameraFields[] = {"position", "target", "up", "fov_y", "near", "far"};
 
@@ -260,10 +264,13 @@ std::vector<JobShading> readShadings(const Node &n) {
   for (const Node &e : names) {
     if (!e->is_string())
       fail(e.path, "must be a shading method (\"flat\", \"gouraud\", \"phong\") or an array of "
-                   "them, got " + describe(*e));
+                   "them, got " +
+                       describe(*e));
     const std::string name = e->get<std::string>();
     const std::optional<ShadingMethod> m = parseShadingMethod(name);
-    if (!m) fail(e.path, fmt::format("unknown shading method '{}'; expected flat, gouraud or phong", name));
+    if (!m)
+      fail(e.path,
+           fmt::format("unknown shading method '{}'; expected flat, gouraud or phong", name));
     if (std::find(out.begin(), out.end(), JobShading(m)) != out.end())
       fail(e.path, fmt::format("'{}' is listed twice", name));
     out.push_back(m);
@@ -311,8 +318,8 @@ std::vector<CameraKey> readCameraPath(const Node &n) {
 
 std::string readMaterialOverrides(const Node &n) {
   if (!n->is_object())
-    fail(n.path, "must be an object mapping material names to material fields, got " +
-                     describe(*n));
+    fail(n.path,
+         "must be an object mapping material names to material fields, got " + describe(*n));
   for (auto it = n->begin(); it != n->end(); ++it)
     expectObject({&it.value(), keyPath(n.path, it.key())});
   return n->dump();
@@ -340,8 +347,7 @@ void checkPatternCovers(const BatchJob &job, const Node &output) {
                                   job.frames));
 }
 
-BatchJob readJob(const Node &n, std::uint32_t index, const JobFile &file,
-                 const fs::path &source) {
+BatchJob readJob(const Node &n, std::uint32_t index, const JobFile &file, const fs::path &source) {
   expectObject(n);
   checkFields(n, kJobFields);
   BatchJob job;
@@ -373,10 +379,12 @@ BatchJob readJob(const Node &n, std::uint32_t index, const JobFile &file,
   if (auto f = member(n, "camera")) job.cameraOverride = readCameraFields(*f);
   if (auto f = member(n, "materials")) job.materialsOverride = readMaterialOverrides(*f);
   if (auto f = member(n, "lights")) {
-    // The scene loader reads them, so that they are checked exactly like a scene file's.
-    Result<Scene> lights = parseSceneFragment(Json{{"lights", **f}}.dump(), "lights", source, f->path);
+    // They replace the scene's whole, so the scene loader can check them now, exactly like a
+    // scene file's.
+    const FieldOrigin origin{"lights", f->path};
+    Result<Scene> lights = parseSceneFragment(Json{{"lights", **f}}.dump(), source, {&origin, 1});
     if (!lights) throw lights.error();
-    job.lights = lights->lights;
+    job.lightsOverride = (*f)->dump();
   }
   const std::optional<Node> turntable = member(n, "turntable");
   const std::optional<Node> path = member(n, "camera_path");
@@ -392,8 +400,8 @@ BatchJob readJob(const Node &n, std::uint32_t index, const JobFile &file,
   }
   if (path) {
     job.cameraPath = readCameraPath(*path);
-    job.frames = frames ? readIntegerIn(*frames, 1, kMaxBatchFrames)
-                        : std::uint32_t(job.cameraPath.size());
+    job.frames =
+        frames ? readIntegerIn(*frames, 1, kMaxBatchFrames) : std::uint32_t(job.cameraPath.size());
   }
   checkPatternCovers(job, *output);
   return job;

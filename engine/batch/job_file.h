@@ -49,7 +49,7 @@ struct OutputPattern {
   enum class Field { Literal, Job, Index, Scene, Shading, Frame };
   struct Part {
     Field field = Field::Literal;
-    std::string text;       // Literal only
+    std::string text;        // Literal only
     std::uint32_t width = 0; // Index, Frame: zero-padded to this many digits ({frame:04})
   };
   std::string text; // as written
@@ -59,21 +59,23 @@ struct OutputPattern {
 
 struct BatchJob {
   std::uint32_t index = 0;
-  std::string name;             // "" when the file gives none
-  std::string label;            // what {job} expands to: the name, else the index
-  std::string fieldPath;        // "jobs[2]", for messages
-  std::filesystem::path scene;  // resolved against the job file's folder
-  OutputPattern output;         // relative patterns resolve against the output root
+  std::string name;            // "" when the file gives none
+  std::string label;           // what {job} expands to: the name, else the index
+  std::string fieldPath;       // "jobs[2]", for messages
+  std::filesystem::path scene; // resolved against the job file's folder
+  OutputPattern output;        // relative patterns resolve against the output root
   std::vector<JobShading> shadings{std::nullopt};
-  std::optional<glm::uvec2> size; // overrides the scene's output size
+  std::optional<glm::uvec2> size;       // overrides the scene's output size
   std::optional<std::uint32_t> samples; // MSAA samples; overrides the scene's output.samples
-  bool linear = false;            // 8-bit outputs hold clamped linear values, not sRGB
+  bool linear = false;                  // 8-bit outputs hold clamped linear values, not sRGB
   std::optional<Turntable> turntable;
   std::vector<CameraKey> cameraPath; // empty: no camera path
   std::uint32_t frames = 1;          // frames of the animation; 1 for a still
-  std::string cameraOverride;        // JSON object text; "" when none
-  std::string materialsOverride;     // JSON object text (name -> fields); "" when none
-  std::optional<std::vector<Light>> lights; // replaces the scene's lights
+  // Overrides in the scene file's schema, kept as JSON text and applied to the scene's JSON before
+  // the scene loader reads it (job_scene.h); "" when the job has none.
+  std::string cameraOverride;    // object: these camera fields replace the scene's
+  std::string lightsOverride;    // array: replaces the scene's lights (checked here already)
+  std::string materialsOverride; // object: material name -> fields that replace the scene's
 };
 
 struct JobFile {

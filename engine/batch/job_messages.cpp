@@ -50,7 +50,8 @@ constexpr std::string_view kFragmentSource = "<job fragment>";
 
 } // namespace
 
-Error fileError(const std::filesystem::path &file, std::string_view path, std::string_view problem) {
+Error fileError(const std::filesystem::path &file, std::string_view path,
+                std::string_view problem) {
   return Error{oneLine(path.empty() ? fmt::format("{}: {}", file.string(), problem)
                                     : fmt::format("{}: {}: {}", file.string(), path, problem))};
 }
@@ -65,21 +66,22 @@ std::string spellingHint(std::string_view name, std::span<const std::string_view
   return best.empty() ? std::string() : fmt::format("; did you mean '{}'?", best);
 }
 
-Result<Scene> parseSceneFragment(const std::string &fragment, std::string_view key,
-                                 const std::filesystem::path &file, std::string_view path) {
-  Result<Scene> scene = parseScene(fragment, std::string(kFragmentSource));
+Result<Scene> parseSceneFragment(const std::string &text, const std::filesystem::path &file,
+                                 std::span<const FieldOrigin> origins) {
+  Result<Scene> scene = parseScene(text, std::string(kFragmentSource));
   if (scene) return scene;
-  // "<job fragment>: lights[0].attenuation: problem" -> "FILE: PATH[0].attenuation: problem"
+  // "<job fragment>: lights[0].attenuation: problem" -> "FILE: ORIGIN[0].attenuation: problem"
   std::string_view rest = scene.error().message;
   const std::string prefix = fmt::format("{}: ", kFragmentSource);
   if (rest.substr(0, prefix.size()) == prefix) rest.remove_prefix(prefix.size());
-  if (rest.substr(0, key.size()) == key &&
-      (rest.size() == key.size() || rest[key.size()] == '.' || rest[key.size()] == '[' ||
-       rest[key.size()] == ':')) {
-    rest.remove_prefix(key.size());
-    return Error{oneLine(fmt::format("{}: {}{}", file.string(), path, rest))};
+  for (const FieldOrigin &o : origins) {
+    const std::string_view key = o.key;
+    if (rest.substr(0, key.size()) == key && rest.size() > key.size() &&
+        std::string_view(".[:").find(rest[key.size()]) != std::string_view::npos)
+      return Error{
+          oneLine(fmt::format("{}: {}{}", file.string(), o.path, rest.substr(key.size())))};
   }
-  return fileError(file, path, rest);
+  return fileError(file, "", rest);
 }
 
 } // namespace sl

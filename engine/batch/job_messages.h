@@ -19,10 +19,17 @@ Error fileError(const std::filesystem::path &file, std::string_view path, std::s
 // "; did you mean 'x'?" when a candidate is within two edits of `name`, else "".
 std::string spellingHint(std::string_view name, std::span<const std::string_view> candidates);
 
-// Parses `fragment`, scene-file JSON whose one top-level field is `key` ("lights", "camera" or
-// "materials"), with the scene loader. A message about `key` (e.g. "lights[0].attenuation") is
-// re-based onto `path` in `file` (e.g. "jobs.json: jobs[1].lights[0].attenuation: ...").
-Result<Scene> parseSceneFragment(const std::string &fragment, std::string_view key,
-                                 const std::filesystem::path &file, std::string_view path);
+// Where a top-level field of scene JSON came from in a job file: "lights" -> "jobs[1].lights".
+struct FieldOrigin {
+  std::string_view key;
+  std::string path;
+};
+
+// Parses scene JSON `text` with the scene loader, so that the parts of a job that use the scene
+// file's schema are checked exactly like a scene file. A message about a field under one of
+// `origins` (e.g. "lights[0].attenuation") is re-based onto its origin in `file`
+// (e.g. "jobs.json: jobs[1].lights[0].attenuation: ..."); any other names `file` alone.
+Result<Scene> parseSceneFragment(const std::string &text, const std::filesystem::path &file,
+                                 std::span<const FieldOrigin> origins);
 
 } // namespace sl

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
@@ -19,72 +21,75 @@ using Json = nlohmann::ordered_json;
 
 Json vec3Json(const glm::vec3 &v) { return Json::array({v.x, v.y, v.z}); }
 
-// A float converts to double exactly and nlohmann prints the shortest text that reads back as
-// that double, so cameras and materials survive the round trip through the loader bit for bit.
+// For checking an interpolated camera with the loader. A float converts to double exactly and
+// nlohmann prints the shortest text that reads back as that double, so the values are exact.
 Json cameraJson(const Camera &c) {
-  return Json{{"position", vec3Json(c.position)}, {"target", vec3Json(c.target)},
-              {"up", vec3Json(c.up)},             {"fov_y", c.fovYDegrees},
-              {"near", c.nearPlane},              {"far", c.farPlane}};
+  return Json{
+      {"position", vec3Json(c.position)}, {"target", vec3Json(c.target)}, {"up", vec3Json(c.up)},
+      {"fov_y", c.fovYDegrees},           {"near", c.nearPlane},          {"far", c.farPlane}};
 }
 
-Json materialJson(const Material &m) {
-  return Json{{"ambient", vec3Json(m.ambient)},
-              {"diffuse", vec3Json(m.diffuse)},
-              {"specular", vec3Json(m.specular)},
-              {"shininess", m.shininess},
-              {"specular_model", m.specularModel == SpecularModel::Blinn ? "blinn" : "phong"}};
-}
-
-// `base` with the fields of the JSON object `fields` replaced.
-Json merged(Json base, const std::string &fields) {
+// The fields of the JSON object text `fields` replace those of `object` (made an object if it is
+// not one yet).
+void replaceFields(Json &object, const std::string &fields) {
+  if (!object.is_object()) object = Json::object();
   const Json replacement = Json::parse(fields); // named: items() of a temporary would dangle
-  for (const auto &[key, value] : replacement.items()) base[key] = value;
-  return base;
+  for (const auto &[key, value] : replacement.items()) object[key] = value;
 }
 
-Result<Camera> readCamera(const Json &camera, const fs::path &file, std::string_view path) {
-  Result<Scene> s = parseSceneFragment(Json{{"camera", camera}}.dump(), "camera", file, path);
-  if (!s) return s.error();
-  return s->camera;
-}
-
-Result<void> applyMaterials(Scene &scene, const BatchJob &job, const fs::path &file) {
-  const std::string path = job.fieldPath + ".materials";
-  const Json overrides = Json::parse(job.materialsOverride);
-  for (const auto &[name, fields] : overrides.items()) {
-    auto it = std::find_if(scene.materials.begin(), scene.materials.end(),
-                           [&](const Material &m) { return m.name == name; });
-    if (it == scene.materials.end()) {
-      std::vector<std::string_view> names;
-      for (const Material &m : scene.materials) names.push_back(m.name);
-      return fileError(file, fmt::format("{}.{}", path, name),
-                       fmt::format("{} has no material '{}'{}", job.scene.string(), name,
-                                   spellingHint(name, names)));
-    }
-    const Json fragment{{"materials", {{name, merged(materialJson(*it), fields.dump())}}}};
-    Result<Scene> s = parseSceneFragment(fragment.dump(), "materials", file, path);
-    if (!s) return s.error();
-    *it = s->materials.front(); // keeps its name, so objects still refer to it
+// The scene file's JSON with the job's overrides applied, in the scene file's schema. The
+// overrides are applied to the text the loader reads, not to the loaded Scene, so every field the
+// scene format has (today's and tomorrow's) is overridden the same way and checked by the loader.
+Result<Json> overriddenSceneJson(const BatchJob &job, const fs::path &file) {
+  std::ifstream in(job.scene, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  Json scene;
+  try {
+    scene = Json::parse(text.str(), nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const std::exception &e) { // it loaded a moment ago: the file changed since
+    return Error{fmt::format("{}: cannot read again: {}", job.scene.string(), e.what())};
   }
-  return {};
+  if (!job.cameraOverride.empty()) replaceFields(scene["camera"], job.cameraOverride);
+  if (!job.lightsOverride.empty()) scene["lights"] = Json::parse(job.lightsOverride);
+  if (!job.materialsOverride.empty()) {
+    Json &materials = scene["materials"];
+    if (!materials.is_object()) materials = Json::object();
+    const Json overrides = Json::parse(job.materialsOverride);
+    for (const auto &[name, fields] : overrides.items()) {
+      // "default" may be overridden when the file defines none: the built-in default changes.
+      if (!materials.contains(name) && name != "default") {
+        std::vector<std::string_view> names{"default"};
+        for (const auto &[n, m] : materials.items()) names.push_back(n);
+        return fileError(file, fmt::format("{}.materials.{}", job.fieldPath, name),
+                         fmt::format("{} has no material '{}'{}", job.scene.string(), name,
+                                     spellingHint(name, names)));
+      }
+      replaceFields(materials[name], fields.dump());
+    }
+  }
+  return scene;
 }
 
 // One camera per frame of a camera path; each key, and each interpolated camera, must be a valid
-// camera.
-Result<std::vector<Camera>> pathCameras(const Camera &base, const BatchJob &job,
+// camera. `base` is the job's camera as JSON (the scene's, with the job's camera override).
+Result<std::vector<Camera>> pathCameras(const Json &base, const BatchJob &job,
                                         const fs::path &file) {
   std::vector<Camera> keys;
   for (std::size_t k = 0; k < job.cameraPath.size(); ++k) {
-    Result<Camera> key = readCamera(merged(cameraJson(base), job.cameraPath[k].json), file,
-                                    fmt::format("{}.camera_path[{}]", job.fieldPath, k));
+    Json camera = base;
+    replaceFields(camera, job.cameraPath[k].json);
+    const FieldOrigin origin{"camera", fmt::format("{}.camera_path[{}]", job.fieldPath, k)};
+    Result<Scene> key = parseSceneFragment(Json{{"camera", camera}}.dump(), file, {&origin, 1});
     if (!key) return key.error();
-    keys.push_back(*key);
+    keys.push_back(key->camera);
   }
   std::vector<Camera> cameras;
+  const FieldOrigin origin{"camera", job.fieldPath + ".camera_path"};
   for (std::uint32_t f = 0; f < job.frames; ++f) {
     cameras.push_back(cameraPathCamera(keys, job.frames, f));
-    Result<Camera> checked =
-        readCamera(cameraJson(cameras.back()), file, job.fieldPath + ".camera_path");
+    Result<Scene> checked =
+        parseSceneFragment(Json{{"camera", cameraJson(cameras.back())}}.dump(), file, {&origin, 1});
     if (!checked)
       return Error{fmt::format("{} (the camera interpolated for frame {} of {})",
                                checked.error().message, f, job.frames)};
@@ -138,26 +143,36 @@ Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job) {
   if (isGltf(job.scene))
     return fileError(file.path, job.fieldPath + ".scene",
                      fmt::format("glTF import is not available yet: {}", job.scene.string()));
+  // The scene's own problems first, reported as `shadelab render` would report them.
   Result<Scene> loaded = loadSceneFile(job.scene);
   if (!loaded) return loaded.error();
   JobScene js{std::move(*loaded), {}};
+  const bool overrides =
+      !job.cameraOverride.empty() || !job.lightsOverride.empty() || !job.materialsOverride.empty();
+  Json sceneJson;
+  if (overrides || !job.cameraPath.empty()) {
+    Result<Json> patched = overriddenSceneJson(job, file.path);
+    if (!patched) return patched.error();
+    sceneJson = std::move(*patched);
+  }
+  if (overrides) {
+    const FieldOrigin origins[] = {{"camera", job.fieldPath + ".camera"},
+                                   {"lights", job.fieldPath + ".lights"},
+                                   {"materials", job.fieldPath + ".materials"}};
+    Result<Scene> scene = parseSceneFragment(sceneJson.dump(), file.path, origins);
+    if (!scene) return scene.error();
+    js.scene = std::move(*scene);
+    js.scene.source = job.scene;
+  }
   Scene &scene = js.scene;
   if (job.size) {
     scene.output.width = job.size->x;
     scene.output.height = job.size->y;
   }
   if (job.samples) scene.output.samples = *job.samples;
-  if (job.lights) scene.lights = *job.lights;
-  if (!job.materialsOverride.empty())
-    if (Result<void> ok = applyMaterials(scene, job, file.path); !ok) return ok.error();
-  if (!job.cameraOverride.empty()) {
-    Result<Camera> camera = readCamera(merged(cameraJson(scene.camera), job.cameraOverride),
-                                       file.path, job.fieldPath + ".camera");
-    if (!camera) return camera.error();
-    scene.camera = *camera;
-  }
   if (!job.cameraPath.empty()) {
-    Result<std::vector<Camera>> cameras = pathCameras(scene.camera, job, file.path);
+    Result<std::vector<Camera>> cameras =
+        pathCameras(sceneJson.value("camera", Json::object()), job, file.path);
     if (!cameras) return cameras.error();
     js.cameras = std::move(*cameras);
   } else {

@@ -17,12 +17,14 @@ struct JobScene {
                                // scene.camera itself
 };
 
-// Loads the job's scene and applies its overrides, in this order: size and samples, lights
-// (replace the scene's), materials (the fields given replace those of the scene's material of that
-// name), camera (the fields given replace the scene's), then the animation. Fails with a one-line
-// message naming the file and field for: a scene that does not load; a glTF scene (import is not
-// available yet); an override or camera-path camera that the scene loader would reject. Whether
-// the device supports the sample count is for the caller to check.
+// Loads the job's scene and applies its overrides. Camera, lights and materials are applied to
+// the scene file's JSON before the scene loader reads it, so they follow the scene format exactly
+// and are checked like a scene file: "camera" fields replace the scene's; "lights" replace the
+// scene's list; "materials" name materials of the scene's "materials" section (or "default") and
+// their fields replace those of that material. Then the size and samples, then the animation.
+// Fails with a one-line message naming the file and field for: a scene that does not load; a glTF
+// scene (import is not available yet); an unknown material; an override or camera-path camera
+// the scene loader rejects. Whether the device supports the sample count is the caller's check.
 Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job);
 
 // The turntable camera at `frame`: position and up rotated about the axis through the target by

@@ -421,9 +421,6 @@ std::vector<HardCase> makeHardCases() {
   add("gouraud_steep_interpolation.json",
       "Gouraud across a triangle whose vertex values span 0 … 1.5e9 (found by the fuzzer)",
       caseOptions(2e-3f));
-  cases.back().knownFailures = {ShadingMethod::Gouraud};
-  cases.back().knownIssue = "lavapipe's interpolation makes a pixel negative; fix: clamp the "
-                            "interpolated colour at 0 in shaders/gouraud.frag";
   return cases;
 }
 

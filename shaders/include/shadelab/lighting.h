@@ -50,7 +50,8 @@ SL_FN vec3 safeNormalize(vec3 v, vec3 fallback) {
 SL_FN real specularPower(real base, real shininess) {
   if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return pow(base, shininess);
   real b = min(base, real(1));
-  return b > real(0) ? pow(b, shininess) : real(0);
+  // min: Vulkan allows pow(b < 1, huge α) to exceed 1 by 2^(α·2⁻²¹) (1.0033 at α = 1e4).
+  return b > real(0) ? min(pow(b, shininess), real(1)) : real(0);
 }
 
 // The specular factor (r·o)^α (Phong) or (n·h)^α (Blinn); 0 where the light is behind the
@@ -77,8 +78,9 @@ SL_FN real attenuationFactor(GpuLight light, real d) {
 SL_FN real spotFactor(GpuLight light, vec3 l) {
   real spotDot = dot(-l, vec3(light.direction));
   real e = light.ambient.w;
-  real falloff =
-      e > real(0) ? (spotDot > real(0) ? pow(min(spotDot, real(1)), e) : real(0)) : real(1);
+  real falloff = e > real(0)
+                     ? (spotDot > real(0) ? min(pow(min(spotDot, real(1)), e), real(1)) : real(0))
+                     : real(1);
   return spotDot >= light.direction.w ? falloff : real(0);
 }
 

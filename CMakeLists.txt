@@ -31,6 +31,13 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer build (scripts/test-sanitizers.sh, run by CI).
+option(SHADELAB_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(SHADELAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(cmake/CompileShaders.cmake)
 add_subdirectory(shaders)
 add_subdirectory(engine)

@@ -129,8 +129,8 @@ TEST(JobFile, ErrorsAreOneLineNamingTheFileAndField) {
       {R"({ "jobs": [ { )" + s +
            R"(, "output": "a.png", "lights": [ { "type": "point", "attenuation": [0, 0, 0] } ] } ] })",
        "jobs.json: jobs[0].lights[0].attenuation: a + b + c must be > 0"},
-      {R"({ "jobs": [ { )" + s + R"(, "output": "a.png", "camera": { "fov": 30 } } ] })",
-       "jobs.json: jobs[0].camera.fov: unknown field; did you mean 'fov_y'?"},
+      {R"({ "jobs": [ { )" + s + R"(, "output": "a.png", "camera": [0, 1, 2] } ] })",
+       "jobs.json: jobs[0].camera: must be an object, got an array of 3 elements"},
       {R"({ "jobs": [ { )" + s +
            R"(, "output": "{frame}.png", "turntable": { "frames": 2 }, "camera_path": [{}] } ] })",
        "jobs.json: jobs[0].camera_path: a job has either a turntable or a camera path, not both"},
@@ -299,6 +299,8 @@ TEST_F(JobSceneFiles, OverrideErrorsNameTheJobField) {
            "default.json has no material 'shiny_rd'; did you mean 'shiny_red'?"},
       {R"("materials": { "floor": { "shininess": -1 } })",
        "jobs.json: jobs[0].materials.floor.shininess: must be ≥ 0, got -1"},
+      {R"("camera": { "fov": 30 })",
+       "jobs.json: jobs[0].camera.fov: unknown field; did you mean 'fov_y'?"},
       {R"("camera": { "target": [0, 1.8, 7.2] })",
        "jobs.json: jobs[0].camera.target: must differ from camera.position"},
       {R"("camera_path": [ {}, { "position": [0, 3, 0], "target": [0, 0, 0] } ])",

@@ -250,7 +250,6 @@ constexpr std::string_view kJobFields[] = {
     "name",   "comment", "scene",  "output",    "shading",   "size",        "samples",
     "linear", "camera",  "lights", "materials", "turntable", "camera_path", "frames"};
 constexpr std::string_view kTurntableFields[] = {"frames", "axis", "degrees"};
-constexpr std::string_view kCameraFields[] = {"position", "target", "up", "fov_y", "near", "far"};
 
 std::vector<JobShading> readShadings(const Node &n) {
   std::vector<Node> names;
@@ -301,10 +300,10 @@ Turntable readTurntable(const Node &n) {
   return t;
 }
 
-// A camera object (the scene file's camera fields) kept as text, checked when the job starts.
+// A camera object (the scene file's camera fields) kept as text. Its fields are the scene
+// format's, so the scene loader checks them when the job starts (job_scene.h).
 std::string readCameraFields(const Node &n) {
   expectObject(n);
-  checkFields(n, kCameraFields);
   return n->dump();
 }
 

@@ -21,16 +21,28 @@ add_library(shadelab_image STATIC
   image/metrics.cpp)
 target_link_libraries(shadelab_image PUBLIC shadelab_scene PRIVATE PkgConfig::OIIO)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/context.cpp)
-  file(GLOB SHADELAB_GPU_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
-  add_library(shadelab_gpu STATIC ${SHADELAB_GPU_SOURCES})
-  target_link_libraries(shadelab_gpu PUBLIC shadelab_scene shadelab_image Vulkan::Vulkan)
+add_library(shadelab_gpu STATIC
+  gpu/buffer.cpp
+  gpu/commands.cpp
+  gpu/context.cpp
+  gpu/descriptors.cpp
+  gpu/image.cpp
+  gpu/offscreen_target.cpp
+  gpu/pipeline.cpp
+  gpu/pipeline_cache.cpp
+  gpu/samplers.cpp
+  gpu/shaders.cpp
+  gpu/timestamps.cpp
+  gpu/vk_check.cpp)
+target_link_libraries(shadelab_gpu PUBLIC shadelab_scene shadelab_image Vulkan::Vulkan)
 
-  file(GLOB SHADELAB_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
-  add_library(shadelab_render STATIC ${SHADELAB_RENDER_SOURCES})
-  target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_image)
-  add_dependencies(shadelab_render shadelab_shaders)
-endif()
+add_library(shadelab_render STATIC
+  render/features.cpp
+  render/gpu_scene.cpp
+  render/render_frame.cpp
+  render/renderer.cpp)
+target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_image)
+add_dependencies(shadelab_render shadelab_shaders)
 
 add_library(shadelab_bench STATIC bench/bench.cpp)
 target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_reference PRIVATE nlohmann_json::nlohmann_json)

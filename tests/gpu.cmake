@@ -15,12 +15,10 @@ shadelab_test(test_bench LIBS shadelab_render shadelab_reference nlohmann_json::
 target_compile_definitions(test_bench PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_bench shadelab)
 
-if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/test_compare_cli.cpp)
-  shadelab_test(test_compare_cli LIBS shadelab_image nlohmann_json::nlohmann_json
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_compare_cli.cpp)
-  target_compile_definitions(test_compare_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
-  add_dependencies(test_compare_cli shadelab)
-endif()
+shadelab_test(test_compare_cli LIBS shadelab_image nlohmann_json::nlohmann_json
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_compare_cli.cpp)
+target_compile_definitions(test_compare_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_compare_cli shadelab)
 
 # The numerical hard-case suite (docs/robustness.md): tests/hard/*.json through the checker,
 # negative controls, the detector self-test, load-time errors and randomised scenes.

@@ -25,6 +25,7 @@ struct BatchCommandOptions {
   std::string shard;
   unsigned jobs = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   bool resume = false;
+  int pngCompression = 1;
   bool failFast = false;
   bool list = false;
   std::string summary;
@@ -84,7 +85,8 @@ int runBatchCommand(const BatchCommandOptions &o) {
       .failFast = o.failFast,
       .device = {.validation = o.device.validation, .device = o.device.device},
       .progress = progressStyle(o.progress),
-      .shard = shard};
+      .shard = shard,
+      .pngCompression = o.pngCompression};
   const BatchReport report = runBatch(*file, slice, options);
   const std::string summary = batchSummaryJson(*file, report);
   if (o.summary.empty()) {
@@ -116,6 +118,11 @@ Command addBatchCommand(CLI::App &app) {
                   "serially on the render thread (default: the number of CPU threads, at most 8)")
       ->check(CLI::Range(0, 256));
   cmd->add_flag("--resume", o->resume, "skip outputs that already exist and are complete");
+  cmd->add_option("--png-compression", o->pngCompression,
+                  "zlib level of PNG outputs, 0 (fastest, largest) to 9; 1 by default: encoding "
+                  "limits a batch on a CPU device (OpenImageIO's default is 6, ~2.5x slower)")
+      ->check(CLI::Range(0, 9))
+      ->capture_default_str();
   cmd->add_flag("--fail-fast", o->failFast,
                 "stop at the first failing job (default: report it and go on)");
   cmd->add_option("--summary", o->summary,

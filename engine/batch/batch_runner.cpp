@@ -163,9 +163,9 @@ FramePixels copyPixels(const OffscreenTarget &t) {
   return p;
 }
 
-Result<void> writeFrame(const fs::path &path, const FramePixels &p) {
+Result<void> writeFrame(const fs::path &path, const FramePixels &p, int pngCompression) {
   if (p.format == ColorFormat::Float32) return writeImage(path, p.linear);
-  return writeImage8(path, p.width, p.height, p.rgba8);
+  return writeImage8(path, p.width, p.height, p.rgba8, pngCompression);
 }
 
 // ---- the run -----------------------------------------------------------------------------------
@@ -225,7 +225,7 @@ void failJob(Run &run, std::size_t slot, const std::string &error) {
 // On an encoder thread: write the frame and record the outcome.
 void finishFrame(Run &run, std::size_t slot, std::size_t item, const FramePixels &pixels) {
   const fs::path &path = run.items[item].output;
-  const Result<void> written = writeFrame(path, pixels);
+  const Result<void> written = writeFrame(path, pixels, run.options.pngCompression);
   const Clock::time_point now = Clock::now();
   {
     std::lock_guard lock(run.mutex);

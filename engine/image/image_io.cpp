@@ -27,12 +27,14 @@ fs::path temporaryPath(const fs::path &path) {
 // Writes `pixels` (channels × width × height of `type`) to a temporary file in the format that
 // `path`'s extension names, then renames it over `path`.
 Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                         int channels, OIIO::TypeDesc type, const void *pixels, bool srgb) {
+                         int channels, OIIO::TypeDesc type, const void *pixels, bool srgb,
+                         int pngCompression = -1) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) return Error{fmt::format("{}: no image format for this extension", path.string())};
   OIIO::ImageSpec spec(int(width), int(height), channels, type);
   if (srgb) spec.attribute("oiio:ColorSpace", "sRGB");
+  if (pngCompression >= 0) spec.attribute("png:compressionLevel", std::min(pngCompression, 9));
   if (type == OIIO::TypeDesc::FLOAT && channels == 4) spec.alpha_channel = 3;
   const fs::path tmp = temporaryPath(path);
   if (!out->open(tmp.string(), spec))
@@ -103,11 +105,12 @@ Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) 
 }
 
 Result<void> writeImage8(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                         const std::vector<std::uint8_t> &rgba) {
+                         const std::vector<std::uint8_t> &rgba, int pngCompression) {
   std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
   for (std::size_t i = 0; i < std::size_t(width) * height; ++i)
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgba[4 * i + c];
-  return writeAtomic(path, width, height, 3, OIIO::TypeDesc::UINT8, rgb.data(), true);
+  return writeAtomic(path, width, height, 3, OIIO::TypeDesc::UINT8, rgb.data(), true,
+                     pngCompression);
 }
 
 Result<ImageF> readImage(const fs::path &path, bool linear) {

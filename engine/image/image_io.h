@@ -24,8 +24,11 @@ Result<void> writeImage(const std::filesystem::path &path, const ImageF &image,
                         bool linear = false);
 
 // Already-encoded 8-bit RGBA texels (e.g. read back from an RGBA8 sRGB target) -> 8-bit file (RGB).
+// pngCompression: zlib level 0 (none, fastest) … 9 for PNG outputs; −1 keeps OpenImageIO's
+// default (6). Level 1 encodes about 2.5× faster than 6 for files about 1.5× larger.
 Result<void> writeImage8(const std::filesystem::path &path, std::uint32_t width,
-                         std::uint32_t height, const std::vector<std::uint8_t> &rgba);
+                         std::uint32_t height, const std::vector<std::uint8_t> &rgba,
+                         int pngCompression = -1);
 
 // Any file OpenImageIO reads, as linear float RGBA (8-bit files are taken to be sRGB-encoded
 // unless linear; a missing alpha channel becomes 1).

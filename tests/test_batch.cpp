@@ -25,6 +25,8 @@
 #include "batch/worker_pool.h"
 #include "image/image_io.h"
 
+#include "run_command.h"
+
 extern char **environ;
 
 namespace sl {
@@ -346,22 +348,9 @@ TEST(WorkerPool, BoundsTheTasksInFlightAndRunsThemAll) {
 
 // ---- the executable, end to end ----------------------------------------------------------------
 
-struct CliRun {
-  int status;
-  std::string output; // stderr and stdout
-};
+using CliRun = test::CommandResult;
 
-CliRun shadelab(const std::string &args) {
-  const std::string cmd = "SHADELAB_VALIDATION=1 " SHADELAB_EXE " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
-  CliRun r{-1, ""};
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
-    r.output.append(buf.data(), n);
-  const int raw = pclose(pipe.release());
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-  return r;
-}
+CliRun shadelab(const std::string &args) { return test::runShadelab(args); }
 
 class BatchCli : public ::testing::Test {
 protected:

@@ -13,13 +13,16 @@
 #include "reference/exact_reference.h"
 #include "scene/scene_loader.h"
 
+#include "run_command.h"
+
 namespace sl::test {
 namespace {
 
 namespace fs = std::filesystem;
 
 TEST_F(GpuTest, PhongConvergesToTheExactReferenceWithTessellation) {
-  Result<Scene> loaded = loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/bench_sphere.json");
+  Result<Scene> loaded =
+      loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/bench_sphere.json");
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   Scene scene = *loaded;
   scene.output.width = 320;
@@ -32,7 +35,8 @@ TEST_F(GpuTest, PhongConvergesToTheExactReferenceWithTessellation) {
     const ImageF gpu = render(scene, {.shading = ShadingMethod::Phong});
     Result<ImageMetrics> m = compareImages(gpu, ref, CompareMask::BothCovered);
     ASSERT_TRUE(m.ok()) << m.error().message;
-    EXPECT_LT(m->rmse, previous) << segments << " segments: the error must fall as tessellation rises";
+    EXPECT_LT(m->rmse, previous) << segments
+                                 << " segments: the error must fall as tessellation rises";
     EXPECT_EQ(m->nonFinite, 0u);
     previous = m->rmse;
     if (segments == 256u) {
@@ -44,30 +48,17 @@ TEST_F(GpuTest, PhongConvergesToTheExactReferenceWithTessellation) {
   }
 }
 
-struct CliOutput {
-  int status;
-  std::string text;
-};
-
-CliOutput runShadelab(const std::string &args) {
-  const std::string cmd = "SHADELAB_VALIDATION=1 " SHADELAB_EXE " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
-  CliOutput out{-1, ""};
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe.get())) out.text.append(buf, n);
-  const int raw = pclose(pipe.release());
-  out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-  return out;
-}
-
 TEST(Bench, QuickRunWritesEveryOutputWithARowPerConfiguration) {
   const fs::path dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / "bench_quick";
   fs::remove_all(dir);
-  const CliOutput run = runShadelab("bench --quick --out " + dir.string() + " " SHADELAB_SOURCE_DIR
-                                    "/data/scenes/bench_sphere.json " SHADELAB_SOURCE_DIR "/data/scenes/default.json");
-  ASSERT_EQ(run.status, 0) << run.text;
-  for (const char *f : {"results.json", "results.csv", "report.md", "error_vs_time.png", "time_vs_resolution.png",
-                        "time_vs_lights.png", "silhouette_vs_tessellation.png", "images.png"})
+  const CommandResult run =
+      runShadelab("bench --quick --out " + dir.string() +
+                  " " SHADELAB_SOURCE_DIR "/data/scenes/bench_sphere.json " SHADELAB_SOURCE_DIR
+                  "/data/scenes/default.json");
+  ASSERT_EQ(run.status, 0) << run.output;
+  for (const char *f :
+       {"results.json", "results.csv", "report.md", "error_vs_time.png", "time_vs_resolution.png",
+        "time_vs_lights.png", "silhouette_vs_tessellation.png", "images.png"})
     EXPECT_TRUE(fs::exists(dir / f) && fs::file_size(dir / f) > 100) << f;
   std::ifstream in(dir / "results.json");
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -75,9 +66,10 @@ TEST(Bench, QuickRunWritesEveryOutputWithARowPerConfiguration) {
   // --quick: 3 tessellations + 1 resolution + 2 light counts, × 3 methods, × 2 scenes.
   ASSERT_EQ(j.at("rows").size(), 2u * (3 + 1 + 2) * 3);
   for (const auto &row : j.at("rows")) {
-    for (const char *field : {"scene", "sweep", "method", "width", "height", "triangles", "lights", "gpu_ms_median",
-                              "gpu_ms_p10", "gpu_ms_p90", "cpu_ms_median", "shading_rmse", "shading_max",
-                              "silhouette_pixels", "fragment_invocations"})
+    for (const char *field :
+         {"scene", "sweep", "method", "width", "height", "triangles", "lights", "gpu_ms_median",
+          "gpu_ms_p10", "gpu_ms_p90", "cpu_ms_median", "shading_rmse", "shading_max",
+          "silhouette_pixels", "fragment_invocations"})
       ASSERT_TRUE(row.contains(field)) << field;
     EXPECT_GT(row.at("gpu_ms_median").get<double>(), 0.0);
     EXPECT_GE(row.at("shading_rmse").get<double>(), 0.0);

@@ -13,27 +13,16 @@
 
 #include "image/image_io.h"
 
+#include "run_command.h"
+
 namespace sl {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string output; // stdout and stderr together
-};
+using CliRun = test::CommandResult;
 
-CliRun shadelab(const std::string &args) {
-  const std::string cmd = "SHADELAB_VALIDATION=1 " SHADELAB_EXE " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
-  CliRun r{-1, ""};
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
-    r.output.append(buf.data(), n);
-  const int raw = pclose(pipe.release());
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-  return r;
-}
+CliRun shadelab(const std::string &args) { return test::runShadelab(args); }
 
 class Cli : public ::testing::Test {
 protected:

@@ -527,7 +527,8 @@ TEST(SceneLoaderSamples, PowerOfTwoAccepted) {
 TEST(SceneLoaderSamples, NotAPowerOfTwoOrOutOfRangeIsAnError) {
   Result<Scene> three = parseScene(R"({ "output": { "samples": 3 } })", "s.json");
   ASSERT_FALSE(three.ok());
-  EXPECT_NE(three.error().message.find("s.json: output.samples: must be a power of two"), std::string::npos)
+  EXPECT_NE(three.error().message.find("s.json: output.samples: must be a power of two"),
+            std::string::npos)
       << three.error().message;
   Result<Scene> zero = parseScene(R"({ "output": { "samples": 0 } })", "s.json");
   ASSERT_FALSE(zero.ok());
@@ -564,9 +565,11 @@ TEST(SceneLoaderEnvironment, BadValuesNameTheField) {
       {R"({ "environment": { "zenith": [0, 0, 1] } })", "environment: needs \"type\""},
       {R"({ "environment": { "type": "cubemap" } })", "environment.type: must be \"sky\""},
       {R"({ "materials": { "m": { "reflect": 1.5 } } })", "materials.m.reflect: must be ≤ 1"},
-      {R"({ "materials": { "m": { "refract": { "ior": 0 } } } })", "materials.m.refract.ior: must be > 0"},
+      {R"({ "materials": { "m": { "refract": { "ior": 0 } } } })",
+       "materials.m.refract.ior: must be > 0"},
       {R"({ "materials": { "m": { "refract": { "iior": 1 } } } })", "materials.m.refract"},
-      {R"({ "materials": { "m": { "fresnel": 1 } } })", "materials.m.fresnel: must be true or false"}};
+      {R"({ "materials": { "m": { "fresnel": 1 } } })",
+       "materials.m.fresnel: must be true or false"}};
   for (auto [text, expected] : cases) {
     Result<Scene> s = parseScene(text, "bad.json");
     ASSERT_FALSE(s.ok()) << text;

@@ -21,6 +21,8 @@
 #include "view/camera_control.h"
 #include "view/input_script.h"
 
+#include "run_command.h"
+
 namespace sl {
 namespace {
 
@@ -134,22 +136,10 @@ private:
 };
 const auto *const kXvfb = ::testing::AddGlobalTestEnvironment(new XvfbEnvironment);
 
-struct ViewRun {
-  int status;
-  std::string output;
-};
+using ViewRun = test::CommandResult;
 
 ViewRun shadelab(const std::string &args, const fs::path &cwd = {}) {
-  const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
-  const std::string cmd = cd + "SHADELAB_VALIDATION=1 " SHADELAB_EXE " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE *)> pipe(popen(cmd.c_str(), "r"), pclose);
-  ViewRun r{-1, ""};
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe.get()))
-    r.output.append(buf.data(), n);
-  const int raw = pclose(pipe.release());
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-  return r;
+  return test::runShadelab(args, cwd.empty() ? "" : "cd '" + cwd.string() + "' && ");
 }
 
 // Largest difference of any channel in 8-bit steps, or -1 when the sizes differ.

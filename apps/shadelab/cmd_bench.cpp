@@ -40,11 +40,14 @@ Command addBenchCommand(CLI::App &app) {
   CLI::App *cmd = app.add_subcommand(
       "bench", "measure each pipeline's error against the exact reference and its GPU time, across "
                "tessellation, resolution and light count");
-  cmd->add_option("scenes", o->scenes,
-                  "scene files (default: data/scenes/bench_sphere.json and data/scenes/default.json)");
-  cmd->add_option("--out", o->out, "output folder (created): report.md, results.json, results.csv, *.png")
+  cmd->add_option(
+      "scenes", o->scenes,
+      "scene files (default: data/scenes/bench_sphere.json and data/scenes/default.json)");
+  cmd->add_option("--out", o->out,
+                  "output folder (created): report.md, results.json, results.csv, *.png")
       ->capture_default_str();
-  cmd->add_flag("--quick", o->quick, "3 tessellations, 320x240, 1 and 8 lights, 5 frames: under a minute (CI)");
+  cmd->add_flag("--quick", o->quick,
+                "3 tessellations, 320x240, 1 and 8 lights, 5 frames: under a minute (CI)");
   cmd->add_option("--frames", o->frames, "timed frames per configuration, after warm-up")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

@@ -1,4 +1,5 @@
-// shadelab: one executable, one subcommand per job (render, info, reference, compare, check, bench).
+// shadelab: one executable, one subcommand per job (render, info, reference, compare, check,
+// bench).
 #include <cstdio>
 #include <map>
 

@@ -42,9 +42,11 @@ struct Sweeps {
 
 Sweeps sweepsFor(bool quick) {
   if (quick)
-    return {{{8, 4, 0}, {32, 16, 2}, {128, 64, 4}}, {{320, 240}}, {1, 8}, {32, 16, 2}, {320, 240}, 8};
+    return {
+        {{8, 4, 0}, {32, 16, 2}, {128, 64, 4}}, {{320, 240}}, {1, 8}, {32, 16, 2}, {320, 240}, 8};
   Sweeps s;
-  for (std::uint32_t i = 0, seg = 8; i < 8; ++i, seg *= 2) s.tessellations.push_back({seg, seg / 2, i});
+  for (std::uint32_t i = 0, seg = 8; i < 8; ++i, seg *= 2)
+    s.tessellations.push_back({seg, seg / 2, i});
   s.resolutions = {{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
   s.lightCounts = {1, 8, 32};
   s.baseTessellation = {64, 32, 3};
@@ -55,7 +57,8 @@ Sweeps sweepsFor(bool quick) {
 
 // The scene with its spheres tessellated as `t`, its output size `w`×`h` and `lights` point lights
 // on a ring above the camera target (the scene's ambient lights kept).
-Scene configure(const Scene &base, Tessellation t, std::uint32_t w, std::uint32_t h, std::uint32_t lights) {
+Scene configure(const Scene &base, Tessellation t, std::uint32_t w, std::uint32_t h,
+                std::uint32_t lights) {
   Scene s = base;
   s.output.width = w;
   s.output.height = h;
@@ -98,7 +101,9 @@ fs::path resolveScene(const fs::path &p) {
   return fs::exists(fromSource) ? fromSource : p;
 }
 
-std::string csvEscape(const std::string &s) { return s.find(',') == std::string::npos ? s : "\"" + s + "\""; }
+std::string csvEscape(const std::string &s) {
+  return s.find(',') == std::string::npos ? s : "\"" + s + "\"";
+}
 
 struct Gpu {
   GpuContext context;
@@ -129,7 +134,8 @@ nlohmann::json toJson(const BenchRow &r) {
           {"compute_invocations", r.statistics.computeInvocations},
           {"primitives", r.statistics.clippingPrimitives},
           {"shading_rmse", r.shading.rmse},
-          {"shading_psnr", std::isfinite(r.shading.psnr) ? nlohmann::json(r.shading.psnr) : nlohmann::json("inf")},
+          {"shading_psnr",
+           std::isfinite(r.shading.psnr) ? nlohmann::json(r.shading.psnr) : nlohmann::json("inf")},
           {"shading_max", r.shading.maxAbs},
           {"shading_p99", r.shading.p99},
           {"shading_pixels", r.shading.compared},
@@ -146,23 +152,28 @@ Result<void> writeOutputs(const BenchReport &report, const fs::path &dir) {
   j["rows"] = nlohmann::json::array();
   for (const BenchRow &r : report.rows) j["rows"].push_back(toJson(r));
   j["pipelines"] = nlohmann::json::array();
-  for (auto &[name, ms] : report.pipelineCreations) j["pipelines"].push_back({{"name", name}, {"create_ms", ms}});
+  for (auto &[name, ms] : report.pipelineCreations)
+    j["pipelines"].push_back({{"name", name}, {"create_ms", ms}});
   {
     std::ofstream out(dir / "results.json");
     out << j.dump(2) << "\n";
     if (!out) return Error{fmt::format("{}: cannot write", (dir / "results.json").string())};
   }
   std::ofstream csv(dir / "results.csv");
-  csv << "# device: " << report.device << "\n# driver: " << report.driver << "\n# build: " << report.build << "\n";
-  const nlohmann::json first = report.rows.empty() ? nlohmann::json::object() : toJson(report.rows.front());
+  csv << "# device: " << report.device << "\n# driver: " << report.driver
+      << "\n# build: " << report.build << "\n";
+  const nlohmann::json first =
+      report.rows.empty() ? nlohmann::json::object() : toJson(report.rows.front());
   bool head = true;
-  for (auto it = first.begin(); it != first.end(); ++it) csv << (head ? "" : ",") << it.key(), head = false;
+  for (auto it = first.begin(); it != first.end(); ++it)
+    csv << (head ? "" : ",") << it.key(), head = false;
   csv << "\n";
   for (const BenchRow &r : report.rows) {
     const nlohmann::json row = toJson(r);
     head = true;
     for (auto it = row.begin(); it != row.end(); ++it) {
-      csv << (head ? "" : ",") << (it->is_string() ? csvEscape(it->get<std::string>()) : it->dump());
+      csv << (head ? "" : ",")
+          << (it->is_string() ? csvEscape(it->get<std::string>()) : it->dump());
       head = false;
     }
     csv << "\n";
@@ -177,26 +188,31 @@ void writeReport(const BenchReport &report, const fs::path &dir, bool plots) {
      << "Device: " << report.device << " (" << report.driver << "); build " << report.build << "; "
      << fmt::format("{:.0f}", report.seconds) << " s.\n\n"
      << "GPU time: median of the timed frames (timestamp queries), [p10, p90] in brackets. Error "
-        "against the exact reference (1 sample per pixel): shading RMSE and max where both cover the "
+        "against the exact reference (1 sample per pixel): shading RMSE and max where both cover "
+        "the "
         "pixel; silhouette = pixels covered in only one of the two.\n";
   std::string lastTable;
   for (const BenchRow &r : report.rows) {
     const std::string table = r.scene + " / " + r.sweep;
     if (table != lastTable) {
       md << "\n## " << table << "\n\n"
-         << "| method | size | spheres | triangles | lights | GPU ms | CPU ms | shading RMSE | shading max | "
+         << "| method | size | spheres | triangles | lights | GPU ms | CPU ms | shading RMSE | "
+            "shading max | "
             "silhouette px |\n|---|---|---|---|---|---|---|---|---|---|\n";
       lastTable = table;
     }
-    md << fmt::format("| {} | {}×{} | {}×{} | {} | {} | {:.2f} [{:.2f}, {:.2f}] | {:.2f} | {:.5f} | {:.4f} | {} |\n",
-                      toString(r.method), r.width, r.height, r.segments, r.rings, r.triangles, r.lights,
-                      r.gpuMedianMs, r.gpuP10Ms, r.gpuP90Ms, r.cpuMedianMs, r.shading.rmse, r.shading.maxAbs,
-                      r.silhouette);
+    md << fmt::format("| {} | {}×{} | {}×{} | {} | {} | {:.2f} [{:.2f}, {:.2f}] | {:.2f} | {:.5f} "
+                      "| {:.4f} | {} |\n",
+                      toString(r.method), r.width, r.height, r.segments, r.rings, r.triangles,
+                      r.lights, r.gpuMedianMs, r.gpuP10Ms, r.gpuP90Ms, r.cpuMedianMs,
+                      r.shading.rmse, r.shading.maxAbs, r.silhouette);
   }
   md << "\n## Pipeline creation\n\n| pipeline | ms |\n|---|---|\n";
-  for (auto &[name, ms] : report.pipelineCreations) md << fmt::format("| {} | {:.2f} |\n", name, ms);
+  for (auto &[name, ms] : report.pipelineCreations)
+    md << fmt::format("| {} | {:.2f} |\n", name, ms);
   if (plots)
-    md << "\n## Plots\n\n![error vs time](error_vs_time.png)\n\n![time vs resolution](time_vs_resolution.png)\n\n"
+    md << "\n## Plots\n\n![error vs time](error_vs_time.png)\n\n![time vs "
+          "resolution](time_vs_resolution.png)\n\n"
           "![time vs lights](time_vs_lights.png)\n\n![images](images.png)\n";
 }
 
@@ -211,7 +227,8 @@ bool runPlots(const fs::path &dir) {
   const char *python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string cmd = fmt::format("{} '{}' '{}'", python, script.string(), dir.string());
   if (std::system(cmd.c_str()) != 0) {
-    log::warn("bench: plotting failed (python3 with matplotlib is needed: package python3-matplotlib)");
+    log::warn(
+        "bench: plotting failed (python3 with matplotlib is needed: package python3-matplotlib)");
     return false;
   }
   return true;
@@ -222,7 +239,8 @@ bool runPlots(const fs::path &dir) {
 Result<BenchReport> runBench(const BenchOptions &o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<fs::path> scenePaths = o.scenes;
-  if (scenePaths.empty()) scenePaths = {"data/scenes/bench_sphere.json", "data/scenes/default.json"};
+  if (scenePaths.empty())
+    scenePaths = {"data/scenes/bench_sphere.json", "data/scenes/default.json"};
   std::vector<std::pair<std::string, Scene>> scenes;
   for (const fs::path &p : scenePaths) {
     Result<Scene> s = loadSceneFile(resolveScene(p));
@@ -256,23 +274,28 @@ Result<BenchReport> runBench(const BenchOptions &o) {
   };
   // A progress line on a terminal only; logs get the per-configuration lines of --verbose.
   const bool progress = ::isatty(STDERR_FILENO);
-  const std::size_t total = scenes.size() * 3 *
-                            (sw.tessellations.size() + sw.resolutions.size() + sw.lightCounts.size());
+  const std::size_t total =
+      scenes.size() * 3 * (sw.tessellations.size() + sw.resolutions.size() + sw.lightCounts.size());
   for (auto &[name, base] : scenes) {
     std::vector<Config> configs;
     for (Tessellation t : sw.tessellations)
-      configs.push_back({"tessellation", t, sw.baseResolution.first, sw.baseResolution.second, sw.baseLights});
-    for (auto [w, h] : sw.resolutions) configs.push_back({"resolution", sw.baseTessellation, w, h, sw.baseLights});
+      configs.push_back(
+          {"tessellation", t, sw.baseResolution.first, sw.baseResolution.second, sw.baseLights});
+    for (auto [w, h] : sw.resolutions)
+      configs.push_back({"resolution", sw.baseTessellation, w, h, sw.baseLights});
     for (std::uint32_t n : sw.lightCounts)
-      configs.push_back({"lights", sw.baseTessellation, sw.baseResolution.first, sw.baseResolution.second, n});
-    std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, ExactReferenceResult> references;
+      configs.push_back(
+          {"lights", sw.baseTessellation, sw.baseResolution.first, sw.baseResolution.second, n});
+    std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, ExactReferenceResult>
+        references;
     for (const Config &cfg : configs) {
       const Scene scene = configure(base, cfg.t, cfg.w, cfg.h, cfg.lights);
       auto key = std::tuple(cfg.w, cfg.h, cfg.lights);
       if (!references.count(key)) references[key] = renderExactReference(scene);
       const ExactReferenceResult &ref = references[key];
       GpuScene gpuScene = uploadScene(gpu.renderer, scene);
-      OffscreenTarget target = createOffscreenTarget(gpu.context, {cfg.w, cfg.h}, ColorFormat::Float32);
+      OffscreenTarget target =
+          createOffscreenTarget(gpu.context, {cfg.w, cfg.h}, ColorFormat::Float32);
       for (ShadingMethod m : kAllShadingMethods) {
         const FrameOptions first{.shading = m};
         BenchRow row{};
@@ -310,13 +333,16 @@ Result<BenchReport> runBench(const BenchOptions &o) {
         if (cfg.sweep == "tessellation" && cfg.t.segments == sw.baseTessellation.segments) {
           const fs::path dir = o.outDir / "images";
           (void)writeImage(dir / fmt::format("{}_{}.png", name, toString(m)), image);
-          (void)writeImage(dir / fmt::format("{}_{}_error.png", name, toString(m)), errorHeatmap(image, ref.image, 0.1));
+          (void)writeImage(dir / fmt::format("{}_{}_error.png", name, toString(m)),
+                           errorHeatmap(image, ref.image, 0.1));
           (void)writeImage(dir / fmt::format("{}_reference.png", name), ref.image);
         }
-        log::info("bench: {} {} {} {}x{} {}x{} lights {}: gpu {:.2f} ms, rmse {:.5f}, silhouette {}", name,
-                  cfg.sweep, toString(m), cfg.w, cfg.h, cfg.t.segments, cfg.t.rings, cfg.lights, row.gpuMedianMs,
-                  row.shading.rmse, row.silhouette);
-        if (progress) std::fprintf(stderr, "\rbench: %zu of %zu configurations", report.rows.size() + 1, total);
+        log::info(
+            "bench: {} {} {} {}x{} {}x{} lights {}: gpu {:.2f} ms, rmse {:.5f}, silhouette {}",
+            name, cfg.sweep, toString(m), cfg.w, cfg.h, cfg.t.segments, cfg.t.rings, cfg.lights,
+            row.gpuMedianMs, row.shading.rmse, row.silhouette);
+        if (progress)
+          std::fprintf(stderr, "\rbench: %zu of %zu configurations", report.rows.size() + 1, total);
         report.rows.push_back(row);
       }
       destroyOffscreenTarget(gpu.context, target);
@@ -324,9 +350,11 @@ Result<BenchReport> runBench(const BenchOptions &o) {
     }
   }
   if (progress) std::fprintf(stderr, "\n");
-  for (const PipelineCreation &pc : gpu.renderer.creations) report.pipelineCreations.push_back({pc.name, pc.milliseconds});
+  for (const PipelineCreation &pc : gpu.renderer.creations)
+    report.pipelineCreations.push_back({pc.name, pc.milliseconds});
   if (gpu.context.validation->total() > 0)
-    return Error{fmt::format("{} Vulkan validation messages during the benchmark", gpu.context.validation->total())};
+    return Error{fmt::format("{} Vulkan validation messages during the benchmark",
+                             gpu.context.validation->total())};
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (Result<void> w = writeOutputs(report, o.outDir); !w) return w.error();
   const bool plots = runPlots(o.outDir);

@@ -240,7 +240,8 @@ Result<GpuContext> createContext(const ContextOptions &options) {
                                       .pNext = &features13,
                                       .queueCreateInfoCount = 1,
                                       .pQueueCreateInfos = &queueInfo,
-                                      .enabledExtensionCount = std::uint32_t(deviceExtensions.size()),
+                                      .enabledExtensionCount =
+                                          std::uint32_t(deviceExtensions.size()),
                                       .ppEnabledExtensionNames = deviceExtensions.data(),
                                       .pEnabledFeatures = &enabled};
   if (VkResult r = vkCreateDevice(c.physicalDevice, &deviceInfo, nullptr, &c.device);

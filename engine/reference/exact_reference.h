@@ -19,10 +19,10 @@
 namespace sl {
 
 struct ExactReferenceOptions {
-  std::uint32_t width = 0;           // 0: the scene's output size
+  std::uint32_t width = 0; // 0: the scene's output size
   std::uint32_t height = 0;
-  std::uint32_t samplesPerAxis = 1;  // n: n×n samples per pixel
-  unsigned threads = 0;              // 0: hardware concurrency
+  std::uint32_t samplesPerAxis = 1; // n: n×n samples per pixel
+  unsigned threads = 0;             // 0: hardware concurrency
 };
 
 struct ExactReferenceResult {
@@ -30,6 +30,7 @@ struct ExactReferenceResult {
   double seconds = 0; // wall time of the render
 };
 
-ExactReferenceResult renderExactReference(const Scene &scene, const ExactReferenceOptions &options = {});
+ExactReferenceResult renderExactReference(const Scene &scene,
+                                          const ExactReferenceOptions &options = {});
 
 } // namespace sl

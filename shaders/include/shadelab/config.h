@@ -36,14 +36,14 @@ const int kSpecNumDirectional = 1;
 const int kSpecNumPoint = 2;
 const int kSpecNumSpot = 3;
 const int kSpecSpecularModel = 4; // kSpecularPhong or kSpecularBlinn
-const int kSpecEnvironment = 6; // 1: the material reflects or refracts a present environment
-const int kSpecNaive = 5;         // kNaive* bits: deliberately unguarded variants (negative controls)
+const int kSpecEnvironment = 6;   // 1: the material reflects or refracts a present environment
+const int kSpecNaive = 5; // kNaive* bits: deliberately unguarded variants (negative controls)
 
 // Negative controls for the hard-case checker (docs/robustness.md): pipelines built with these
 // bits drop one guard each, so the tests can prove the checker catches the failure it guards
 // against. Never used for normal rendering; the CPU reference is always guarded.
-const uint kNaiveUnguardedPow = 1u;   // pow(r·o, α) with no clamp or select
-const uint kNaiveNoRenormalize = 2u;  // Phong: the interpolated normal used as it is
+const uint kNaiveUnguardedPow = 1u;    // pow(r·o, α) with no clamp or select
+const uint kNaiveNoRenormalize = 2u;   // Phong: the interpolated normal used as it is
 const uint kNaiveNoDistanceClamp = 4u; // attenuation: no minimum distance, no denominator clamp
 
 // Workgroup size of the flat-shading compute pass (one invocation per triangle).

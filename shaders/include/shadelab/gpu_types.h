@@ -59,7 +59,7 @@ struct GpuFrame {
   vec4 ambientSum;   // rgb: Σ Ia over every light (the ambient term is ka·Σ Ia)
   uvec4 lightCounts; // ambient, directional, point, spot (shaders use specialization constants)
   GpuEnvironment environment;
-  mat4 invViewProj; // clip -> world: the sky pass unprojects each pixel with it
+  mat4 invViewProj;            // clip -> world: the sky pass unprojects each pixel with it
   GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot
 };
 

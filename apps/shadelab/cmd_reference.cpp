@@ -31,17 +31,6 @@ struct ReferenceOptions {
 // Largest samples per pixel accepted: 64 × 64.
 constexpr unsigned kMaxSamplesPerPixel = 4096;
 
-Result<std::pair<std::uint32_t, std::uint32_t>> parseSize(const std::string &text) {
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
-  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
-    return Error{
-        fmt::format("--size: {}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
-  return std::pair{std::uint32_t(w), std::uint32_t(h)};
-}
-
 // The n of an n×n sample grid with n² = spp, or 0 when spp is not a perfect square.
 unsigned samplesPerAxis(unsigned spp) {
   const unsigned n = unsigned(std::lround(std::sqrt(double(spp))));
@@ -55,12 +44,7 @@ int runReference(const ReferenceOptions &o) {
   Result<Scene> loaded = loadSceneFile(o.scene);
   if (!loaded) return fail(loaded.error().message);
   Scene &scene = *loaded;
-  if (!o.size.empty()) {
-    auto size = parseSize(o.size);
-    if (!size) return fail(size.error().message);
-    scene.output.width = size->first;
-    scene.output.height = size->second;
-  }
+  if (Result<void> ok = applySize(o.size, scene.output); !ok) return fail(ok.error().message);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
   const unsigned threads =

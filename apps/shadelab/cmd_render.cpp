@@ -28,16 +28,6 @@ struct RenderOptions {
   DeviceOptions device;
 };
 
-Result<VkExtent2D> parseSize(const std::string &text) {
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
-  if (w < 1 || h < 1 || w > 16384 || h > 16384)
-    return Error{fmt::format("--size: {}x{} is outside 1..16384 in each dimension", w, h)};
-  return VkExtent2D{w, h};
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -83,12 +73,7 @@ int runRender(const RenderOptions &o) {
     if (!shading)
       return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
   }
-  if (!o.size.empty()) {
-    Result<VkExtent2D> size = parseSize(o.size);
-    if (!size) return fail(size.error().message);
-    scene.output.width = size->width;
-    scene.output.height = size->height;
-  }
+  if (Result<void> ok = applySize(o.size, scene.output); !ok) return fail(ok.error().message);
   if (o.samples > 0) scene.output.samples = std::uint32_t(o.samples);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 

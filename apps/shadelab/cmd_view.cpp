@@ -26,16 +26,6 @@ struct ViewCliOptions {
   DeviceOptions device;
 };
 
-Result<VkExtent2D> parseSize(const std::string &text) {
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
-  if (w < 1 || h < 1 || w > 16384 || h > 16384)
-    return Error{fmt::format("--size: {}x{} is outside 1..16384 in each dimension", w, h)};
-  return VkExtent2D{w, h};
-}
-
 int runView(const ViewCliOptions &o) {
   Result<Scene> loaded = loadSceneFile(o.scene);
   if (!loaded) return fail(loaded.error().message);
@@ -46,12 +36,7 @@ int runView(const ViewCliOptions &o) {
     if (!v.shading)
       return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
   }
-  if (!o.size.empty()) {
-    Result<VkExtent2D> size = parseSize(o.size);
-    if (!size) return fail(size.error().message);
-    v.scene.output.width = size->width;
-    v.scene.output.height = size->height;
-  }
+  if (Result<void> ok = applySize(o.size, v.scene.output); !ok) return fail(ok.error().message);
   if (o.samples > 0) v.scene.output.samples = std::uint32_t(o.samples);
   if (!o.script.empty()) {
     Result<std::vector<ScriptEvent>> script = loadInputScript(o.script);

@@ -7,6 +7,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/result.h"
+#include "scene/scene.h"
+
 namespace sl::app {
 
 using Command = std::function<int()>;
@@ -26,6 +29,9 @@ Command addCheckCommand(CLI::App &app);     // cmd_check.cpp: the numerical hard
 Command addBenchCommand(CLI::App &app);     // cmd_bench.cpp: the accuracy-vs-time benchmark
 Command addViewCommand(CLI::App &app);      // cmd_view.cpp: the interactive window
 Command addBatchCommand(CLI::App &app);     // cmd_batch.cpp: many renders from a job file
+
+// --size WIDTHxHEIGHT: overrides the output size (each in 1..kMaxImageExtent); empty leaves it.
+Result<void> applySize(const std::string &text, Output &output);
 
 // Prints "shadelab: error: MESSAGE" and returns the failure exit status.
 int fail(const std::string &message);

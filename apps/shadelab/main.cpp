@@ -5,6 +5,9 @@
 
 #include "apps/shadelab/commands.h"
 #include "core/log.h"
+#include "scene/scene_loader.h"
+
+#include <fmt/format.h>
 
 namespace sl::app {
 
@@ -14,6 +17,20 @@ void addDeviceOptions(CLI::App &cmd, DeviceOptions &o) {
                  "$SHADELAB_DEVICE, else discrete > integrated > CPU");
   cmd.add_flag("--validation", o.validation,
                "enable VK_LAYER_KHRONOS_validation (also SHADELAB_VALIDATION=1)");
+}
+
+Result<void> applySize(const std::string &text, Output &output) {
+  if (text.empty()) return {};
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
+  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
+    return Error{
+        fmt::format("--size: {}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
+  output.width = w;
+  output.height = h;
+  return {};
 }
 
 int fail(const std::string &message) {

@@ -1,8 +1,10 @@
 # The engine is split by concept so that CPU-only tests link no Vulkan code.
 add_library(shadelab_scene STATIC
+  core/atomic_file.cpp
   core/log.cpp
   scene/scene.cpp
   scene/scene_loader.cpp
+  scene/scene_writer.cpp
   scene/mesh.cpp
   scene/primitives.cpp
   scene/transform.cpp
@@ -11,6 +13,7 @@ add_library(shadelab_scene STATIC
   scene/gltf_import.cpp
   scene/gltf_scene.cpp
   shading/pack.cpp
+  shading/shadow_views.cpp
   texture/texture_image.cpp
   texture/procedural.cpp
   texture/texture_sampler.cpp)
@@ -80,6 +83,16 @@ add_library(shadelab_batch STATIC
 target_link_libraries(shadelab_batch PUBLIC shadelab_render Threads::Threads
                                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO)
 
+# GLSL -> SPIR-V at run time (the viewer's shader hot reload) with the glslang library, by the
+# build's rules (gpu/shader_compiler.h); SPIRV-Tools validates the result like spirv-val. Its own
+# library so that only the viewer links glslang. Debian's glslang config names the SPIRV-Tools
+# libraries without targets, so they are linked by name from the system folder.
+find_package(glslang CONFIG REQUIRED)
+add_library(shadelab_shader_compiler STATIC gpu/shader_compiler.cpp)
+target_include_directories(shadelab_shader_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shadelab_shader_compiler PUBLIC fmt::fmt
+  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits SPIRV-Tools)
+
 # The interactive viewer (`shadelab view`, docs/viewer.md): GLFW window and swapchain, camera
 # controls, scripted input, and the Dear ImGui panel. Debian's libimgui-dev ships the core as a
 # static library and the platform backends as sources, which are compiled in here.
@@ -93,11 +106,13 @@ add_library(shadelab_view STATIC
   view/swapchain.cpp
   view/ui.cpp
   view/viewer.cpp
+  view/shader_reload.cpp
   ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
   ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
 find_path(SHADELAB_IMGUI_BACKEND_HEADERS imgui_impl_vulkan.h PATH_SUFFIXES imgui/backends REQUIRED)
 target_include_directories(shadelab_view PRIVATE ${SHADELAB_IMGUI_BACKEND_HEADERS})
-target_link_libraries(shadelab_view PUBLIC shadelab_render PkgConfig::GLFW3 PRIVATE PkgConfig::IMGUI)
+target_link_libraries(shadelab_view PUBLIC shadelab_render shadelab_shader_compiler PkgConfig::GLFW3
+                                    PRIVATE PkgConfig::IMGUI)
 # Third-party backend sources: not ours to warn about.
 set_source_files_properties(${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
   ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp PROPERTIES COMPILE_OPTIONS "-w")

@@ -11,4 +11,6 @@ shadelab_compile_shaders(TARGET shadelab_shaders
     phong.vert
     phong.frag
     sky.vert
-    sky.frag)
+    sky.frag
+    shadow.vert
+    shadow.frag)

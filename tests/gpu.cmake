@@ -63,3 +63,8 @@ add_dependencies(test_view shadelab)
 shadelab_test(test_gpu_textured LIBS shadelab_render shadelab_reference
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_textured.cpp)
 add_dependencies(test_gpu_textured shadelab_shaders)
+
+# Shadow maps against the exact reference's shadow rays, acne, and on-demand shadow code.
+shadelab_test(test_gpu_shadows LIBS shadelab_render shadelab_reference
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_shadows.cpp)
+add_dependencies(test_gpu_shadows shadelab_shaders)

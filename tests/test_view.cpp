@@ -3,20 +3,32 @@
 // orbit changes the view, a resize keeps rendering, and a full scripted session reports no
 // validation message. When DISPLAY is unset the test starts its own Xvfb and stops it at the end.
 // Every viewer process runs with SHADELAB_VALIDATION=1, and any message makes it exit non-zero.
+// Shader hot reload: the run-time compiler gives the build's SPIR-V byte for byte and names the
+// file and line of an error; a shader edited in a copy of shaders/ while the viewer runs changes
+// the image, and one with a syntax error keeps the old image, reports the error, and is picked up
+// once fixed.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
+#include <iterator>
 #include <memory>
 #include <string>
+#include <thread>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "gpu/shader_compiler.h"
+#include "gpu/shaders.h"
 #include "image/image_io.h"
 #include "view/camera_control.h"
 #include "view/input_script.h"
@@ -96,6 +108,73 @@ TEST(ViewScript, ParsesEveryEventAndNamesTheLineOfAnError) {
   EXPECT_FALSE(parseInputScript("jump 3\n", "s.txt").ok());
   EXPECT_FALSE(parseInputScript("key x\n", "s.txt").ok());
   EXPECT_FALSE(parseInputScript("frames 2 3\n", "s.txt").ok());
+}
+
+TEST(ViewScript, WaitReloadTakesAnOptionalTimeout) {
+  Result<std::vector<ScriptEvent>> s = parseInputScript("wait-reload\nwait-reload 2.5\n", "s.txt");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->size(), 2u);
+  EXPECT_EQ((*s)[0].op, ScriptOp::WaitReload);
+  EXPECT_EQ((*s)[0].values[0], 10.0f);
+  EXPECT_EQ((*s)[1].values[0], 2.5f);
+  EXPECT_FALSE(parseInputScript("wait-reload soon\n", "s.txt").ok());
+  EXPECT_FALSE(parseInputScript("wait-reload 0\n", "s.txt").ok());
+  EXPECT_FALSE(parseInputScript("wait-reload 1 2\n", "s.txt").ok());
+}
+
+// ---- The run-time shader compiler (hot reload) ----
+
+std::string fileBytes(const fs::path &p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(ShaderCompiler, GivesTheBuildsSpirvAndListsTheIncludes) {
+  Result<fs::path> built = findShaderDirectory();
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  const fs::path source = fs::path(SHADELAB_SOURCE_DIR) / "shaders";
+  ShaderCompiler compiler = createShaderCompiler();
+  int compared = 0;
+  for (const fs::directory_entry &e : fs::directory_iterator(source)) {
+    const fs::path spv = *built / (e.path().filename().string() + ".spv");
+    if (!fs::exists(spv)) continue; // CMakeLists.txt, include/
+    Result<CompiledShader> c = compileShader(compiler, e.path(), {source / "include"});
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    const std::string expected = fileBytes(spv);
+    ASSERT_EQ(c->spirv.size() * 4, expected.size()) << e.path();
+    EXPECT_EQ(std::memcmp(c->spirv.data(), expected.data(), expected.size()), 0) << e.path();
+    ++compared;
+    if (e.path().filename() == "phong.frag") {
+      const fs::path lighting = (source / "include/shadelab/lighting.h").lexically_normal();
+      EXPECT_NE(std::find(c->includes.begin(), c->includes.end(), lighting), c->includes.end());
+    }
+  }
+  destroyShaderCompiler(compiler);
+  EXPECT_GE(compared, 11);
+}
+
+TEST(ShaderCompiler, ErrorsNameTheFileAndTheLine) {
+  const fs::path dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / "shader_compiler_errors";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "include");
+  std::ofstream(dir / "include/broken.h") << "// a header\nfloat f( {\n";
+  std::ofstream(dir / "a.frag") << "#version 450\nlayout(location = 0) out vec4 c;\n"
+                                   "void main() {\n  c = vec4(1);\n  nope;\n}\n";
+  std::ofstream(dir / "b.frag") << "#version 450\n#extension GL_GOOGLE_include_directive : "
+                                   "require\n#include \"broken.h\"\nvoid main() {}\n";
+  ShaderCompiler compiler = createShaderCompiler();
+  Result<CompiledShader> a = compileShader(compiler, dir / "a.frag", {dir / "include"});
+  Result<CompiledShader> b = compileShader(compiler, dir / "b.frag", {dir / "include"});
+  Result<CompiledShader> missing = compileShader(compiler, dir / "c.frag", {dir / "include"});
+  destroyShaderCompiler(compiler);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.error().message.rfind((dir / "a.frag").string() + ":5: error: 'nope'", 0), 0u)
+      << a.error().message;
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.error().message.rfind((dir / "include/broken.h").string() + ":2: error:", 0), 0u)
+      << b.error().message;
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("c.frag: error: cannot read"), std::string::npos);
 }
 
 // ---- The window, under Xvfb when there is no display ----
@@ -182,8 +261,19 @@ protected:
   ViewRun view(const std::string &args) {
     return shadelab("view " + scene + " " + size + " " + args);
   }
+  // The scene copied into the test's folder, for the tests that save beside it.
+  void useCopyOfScene() {
+    const fs::path copy = dir / fs::path(scene).filename();
+    fs::copy_file(scene, copy, fs::copy_options::overwrite_existing);
+    scene = copy.string();
+  }
   fs::path dir;
 };
+
+std::string readFile(const fs::path &path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 TEST_F(View, ScreenshotAfterNFramesEqualsRender) {
   const fs::path shot = dir / "view.png";
@@ -228,6 +318,7 @@ TEST_F(View, ResizeKeepsRenderingAtTheNewSize) {
 }
 
 TEST_F(View, FullScriptedSessionReportsNoValidationMessage) {
+  useCopyOfScene(); // Ctrl+S writes beside the scene
   const std::string s = script("frames 2\nkey 1\nkey 2\nkey 3\ndrag left 0 0 40 20 2\n"
                                "drag right 0 0 10 5\ndrag middle 0 0 -5 5\nscroll 2\nscroll -1\n"
                                "hold w 3\nhold a 2\nhold e 2\nkey f\nkey r\nkey p\nkey h\n"
@@ -242,6 +333,134 @@ TEST_F(View, FullScriptedSessionReportsNoValidationMessage) {
   ASSERT_TRUE(exr.ok()) << exr.error().message;
   EXPECT_EQ(exr->width, 200u);
   EXPECT_TRUE(fs::exists(dir / "default-view-1.png")) << "P wrote no screenshot";
+}
+
+// Hot reload: the viewer runs a script in the background on a copy of shaders/, the test edits
+// that copy once `before` is written, and the script's wait-reload waits for the watcher.
+class ViewHotReload : public View {
+protected:
+  void SetUp() override {
+    View::SetUp();
+    shaders = dir / "shaders";
+    fs::copy(fs::path(SHADELAB_SOURCE_DIR) / "shaders", shaders, fs::copy_options::recursive);
+    phong = fileBytes(shaders / "phong.frag");
+  }
+  // Starts `-v view` (reloads are reported at -v) with --shading phong and the script.
+  std::future<ViewRun> start(const std::string &scriptText) {
+    const std::string args = "-v view " + scene + " " + size + " --shading phong --shader-source " +
+                             shaders.string() + " --script " + script(scriptText);
+    return std::async(std::launch::async, [args] { return test::runShadelab(args); });
+  }
+  // Waits (up to 120 s) for the viewer to write a screenshot; false when it exited first.
+  static bool waitFor(const fs::path &file, std::future<ViewRun> &run) {
+    for (int i = 0; i < 2400; ++i) {
+      if (fs::exists(file)) return true;
+      if (run.wait_for(std::chrono::milliseconds(50)) == std::future_status::ready)
+        return fs::exists(file);
+    }
+    return false;
+  }
+  // Replaces phong.frag in one step (a rename), as editors that save atomically do, so that the
+  // watcher never sees half a file.
+  void writePhong(const std::string &text) {
+    std::ofstream(shaders / "phong.frag.new") << text;
+    fs::rename(shaders / "phong.frag.new", shaders / "phong.frag");
+  }
+  // phong.frag ending with a constant magenta colour.
+  std::string magentaPhong() const {
+    std::string edited = phong;
+    edited.insert(edited.rfind('}'), "  outColor = vec4(1.0, 0.0, 1.0, 1.0);\n");
+    return edited;
+  }
+  static int magentaPixels(const fs::path &file) {
+    Result<ImageF> image = readImage(file, true);
+    if (!image.ok()) return -1;
+    int n = 0;
+    for (std::uint32_t j = 0; j < image->height; ++j)
+      for (std::uint32_t i = 0; i < image->width; ++i) {
+        const glm::vec4 c = image->at(i, j);
+        n += c.r > 0.99f && c.g < 0.01f && c.b > 0.99f;
+      }
+    return n;
+  }
+  fs::path shaders;
+  std::string phong;
+};
+
+TEST_F(ViewHotReload, AnEditedShaderChangesTheImage) {
+  std::future<ViewRun> run =
+      start("frames 2\nscreenshot " + (dir / "before.png").string() +
+            "\nwait-reload 60\nscreenshot " + (dir / "after.png").string() + "\n");
+  ASSERT_TRUE(waitFor(dir / "before.png", run)) << run.get().output;
+  writePhong(magentaPhong());
+  const ViewRun r = run.get();
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("validation"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reloaded 1 shader in"), std::string::npos) << r.output;
+  std::printf("%s", r.output.substr(r.output.find("viewer: reloaded")).c_str());
+  EXPECT_EQ(magentaPixels(dir / "before.png"), 0);
+  // The objects (about a third of the 240x100 frame) turn magenta; the background stays.
+  const int magenta = magentaPixels(dir / "after.png");
+  EXPECT_GT(magenta, 240 * 100 / 10);
+  EXPECT_LT(magenta, 240 * 100 * 9 / 10);
+}
+
+TEST_F(ViewHotReload, ASyntaxErrorKeepsTheOldImageAndReportsTheLine) {
+  std::future<ViewRun> run =
+      start("frames 2\nscreenshot " + (dir / "before.png").string() +
+            "\nwait-reload 60\nscreenshot " + (dir / "broken.png").string() +
+            "\nwait-reload 60\nscreenshot " + (dir / "fixed.png").string() + "\n");
+  ASSERT_TRUE(waitFor(dir / "before.png", run)) << run.get().output;
+  const std::size_t lines = std::count(phong.begin(), phong.end(), '\n');
+  writePhong(phong + "this is not GLSL\n"); // line lines + 1
+  ASSERT_TRUE(waitFor(dir / "broken.png", run)) << run.get().output;
+  writePhong(magentaPhong()); // fixed: the watcher tries again and this time swaps
+  const ViewRun r = run.get();
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("validation"), std::string::npos) << r.output;
+  const std::string where =
+      fmt::format("{}:{}: error:", (shaders / "phong.frag").string(), lines + 1);
+  EXPECT_NE(r.output.find("shader reload failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(where), std::string::npos) << "expected " << where << "\n" << r.output;
+  EXPECT_EQ(maxDifference(dir / "before.png", dir / "broken.png"), 0) << "the old image changed";
+  EXPECT_GT(magentaPixels(dir / "fixed.png"), 240 * 100 / 10) << "the fixed shader was not used";
+}
+
+TEST_F(View, WaitReloadWithHotReloadOffFails) {
+  ViewRun r = view("--no-hot-reload --script " + script("frames 1\nwait-reload 1\n"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("line 2: wait-reload: shader hot reload is off"), std::string::npos)
+      << r.output;
+}
+
+// Ctrl+S writes default-edited.json, then default-edited-2.json, beside the scene and leaves it
+// as it was; each renders as the viewer showed the scene when it was saved.
+TEST_F(View, CtrlSSavesNewFilesThatRenderAsTheView) {
+  const std::string expected = render("original.png", "");
+  useCopyOfScene();
+  const std::string original = readFile(scene);
+  const fs::path orbit = dir / "orbit.png";
+  ViewRun r = view("--script " + script("frames 1\nkey ctrl+s\ndrag left 10 0 70 0 3\nkey ctrl+s\n"
+                                        "screenshot " +
+                                        orbit.string() + "\n"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path first = dir / "default-edited.json", second = dir / "default-edited-2.json";
+  EXPECT_NE(r.output.find("saved the scene to " + first.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("saved the scene to " + second.string()), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(first));
+  ASSERT_TRUE(fs::exists(second));
+  EXPECT_EQ(readFile(scene), original) << "the original scene file changed";
+
+  // The saved files hold the window's size (--size): rendered without options.
+  ViewRun a = shadelab("render " + first.string() + " -o " + (dir / "first.png").string());
+  ASSERT_EQ(a.status, 0) << a.output;
+  EXPECT_GE(maxDifference(dir / "first.png", expected), 0) << "sizes differ";
+  EXPECT_LE(maxDifference(dir / "first.png", expected), kToleranceSteps);
+  ViewRun b = shadelab("render " + second.string() + " -o " + (dir / "second.png").string());
+  ASSERT_EQ(b.status, 0) << b.output;
+  EXPECT_GE(maxDifference(dir / "second.png", orbit), 0) << "sizes differ";
+  EXPECT_LE(maxDifference(dir / "second.png", orbit), kToleranceSteps);
+  EXPECT_GT(maxDifference(dir / "second.png", expected), 32) << "the orbit was not saved";
 }
 
 TEST_F(View, BadScriptFailsWithTheLine) {

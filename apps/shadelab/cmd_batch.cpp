@@ -2,16 +2,15 @@
 // deterministic slice (docs/batch.md).
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <thread>
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "apps/shadelab/commands.h"
 #include "batch/batch_runner.h"
 #include "batch/job_file.h"
+#include "core/atomic_file.h"
 
 namespace sl::app {
 
@@ -42,22 +41,7 @@ ProgressStyle progressStyle(const std::string &name) {
 
 // Written beside the final name and renamed, like the images.
 Result<void> writeSummary(const fs::path &path, const std::string &text) {
-  const fs::path tmp =
-      path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      return Error{fmt::format("{}: cannot write the summary", path.string())};
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec)
-    return Error{fmt::format("{}: cannot write the summary: {}", path.string(), ec.message())};
-  return {};
+  return writeFileAtomically(path, text);
 }
 
 int runBatchCommand(const BatchCommandOptions &o) {

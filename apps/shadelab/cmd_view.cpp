@@ -1,5 +1,6 @@
 // shadelab view SCENE: the interactive window (docs/viewer.md), or a scripted session for tests.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include <fmt/format.h>
@@ -23,8 +24,34 @@ struct ViewCliOptions {
   int frames = 0;
   std::string screenshot;
   std::string script;
+  std::string shaderSource;
+  bool noHotReload = false;
   DeviceOptions device;
 };
+
+// The folder whose shaders are watched (empty: none) and, when none, the panel's reason.
+// By default the source tree's shaders/ the executable was built from, if it is still there.
+Result<void> chooseShaderSource(const ViewCliOptions &o, ViewerOptions &v) {
+  namespace fs = std::filesystem;
+  if (o.noHotReload) {
+    v.shaderSourceNote = "shaders: hot reload off (--no-hot-reload)";
+    return {};
+  }
+  std::error_code ec;
+  if (!o.shaderSource.empty()) {
+    if (!fs::is_directory(o.shaderSource, ec))
+      return Error{fmt::format("--shader-source: {}: not a folder", o.shaderSource)};
+    v.shaderSource = o.shaderSource;
+    return {};
+  }
+  const fs::path built = SHADELAB_SOURCE_SHADER_DIR;
+  if (fs::is_directory(built, ec))
+    v.shaderSource = built;
+  else
+    v.shaderSourceNote =
+        fmt::format("shaders: hot reload off ({} is gone; see --shader-source)", built.string());
+  return {};
+}
 
 int runView(const ViewCliOptions &o) {
   Result<Scene> loaded = loadSceneOrModel(o.scene);
@@ -51,6 +78,7 @@ int runView(const ViewCliOptions &o) {
   v.screenshot = o.screenshot;
   v.device = o.device.device;
   v.validation = o.device.validation;
+  if (Result<void> ok = chooseShaderSource(o, v); !ok) return fail(ok.error().message);
   Result<ViewerSummary> summary = runViewer(v);
   if (!summary) return fail(summary.error().message);
   if (v.frames > 0 || !v.script.empty())
@@ -87,6 +115,13 @@ Command addViewCommand(CLI::App &app) {
                   "scripted mode: write the last frame's image (as `render` would) to this file");
   cmd->add_option("--script", o->script,
                   "replay input events from a file (docs/viewer.md), then exit");
+  CLI::Option *shaderSource =
+      cmd->add_option("--shader-source", o->shaderSource,
+                      "shader hot reload: watch this copy of shaders/ (NAME.vert|frag|comp and "
+                      "include/); default: the source tree's shaders/ when it exists");
+  cmd->add_flag("--no-hot-reload", o->noHotReload,
+                "do not watch the shader sources (no recompile on edit)")
+      ->excludes(shaderSource);
   addDeviceOptions(*cmd, o->device);
   return [o] { return runView(*o); };
 }

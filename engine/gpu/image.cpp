@@ -21,10 +21,12 @@ bool supportsFormat(const GpuContext &c, VkFormat format, VkFormatFeatureFlags f
   return (props.optimalTilingFeatures & features) == features;
 }
 
-Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
-                    VkImageUsageFlags usage, std::uint32_t mipLevels,
-                    VkSampleCountFlagBits samples) {
+namespace {
+Image createImage(const GpuContext &c, VkFormat format, VkExtent2D extent, VkImageUsageFlags usage,
+                  std::uint32_t mipLevels, VkSampleCountFlagBits samples, std::uint32_t layers,
+                  VkImageViewType viewType) {
   Image img;
+  img.layers = layers;
   img.format = format;
   img.extent = extent;
   img.mipLevels = mipLevels;
@@ -34,7 +36,7 @@ Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
                                .format = format,
                                .extent = {extent.width, extent.height, 1},
                                .mipLevels = mipLevels,
-                               .arrayLayers = 1,
+                               .arrayLayers = layers,
                                .samples = samples,
                                .tiling = VK_IMAGE_TILING_OPTIMAL,
                                .usage = usage,
@@ -49,14 +51,41 @@ Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
                                        c, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
   VK_CHECK(vkAllocateMemory(c.device, &alloc, nullptr, &img.memory));
   VK_CHECK(vkBindImageMemory(c.device, img.image, img.memory, 0));
-  const VkImageViewCreateInfo viewInfo{
-      .sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
-      .image = img.image,
-      .viewType = VK_IMAGE_VIEW_TYPE_2D,
-      .format = format,
-      .subresourceRange = {.aspectMask = img.aspect, .levelCount = mipLevels, .layerCount = 1}};
+  const VkImageViewCreateInfo viewInfo{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
+                                       .image = img.image,
+                                       .viewType = viewType,
+                                       .format = format,
+                                       .subresourceRange = {.aspectMask = img.aspect,
+                                                            .levelCount = mipLevels,
+                                                            .layerCount = layers}};
   VK_CHECK(vkCreateImageView(c.device, &viewInfo, nullptr, &img.view));
   return img;
+}
+} // namespace
+
+Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
+                    VkImageUsageFlags usage, std::uint32_t mipLevels,
+                    VkSampleCountFlagBits samples) {
+  return createImage(c, format, extent, usage, mipLevels, samples, 1, VK_IMAGE_VIEW_TYPE_2D);
+}
+
+Image createImage2DArray(const GpuContext &c, VkFormat format, VkExtent2D extent,
+                         std::uint32_t layers, VkImageUsageFlags usage) {
+  return createImage(c, format, extent, usage, 1, VK_SAMPLE_COUNT_1_BIT, layers,
+                     VK_IMAGE_VIEW_TYPE_2D_ARRAY);
+}
+
+VkImageView createLayerView(const GpuContext &c, const Image &image, std::uint32_t layer) {
+  const VkImageViewCreateInfo info{
+      .sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
+      .image = image.image,
+      .viewType = VK_IMAGE_VIEW_TYPE_2D,
+      .format = image.format,
+      .subresourceRange = {
+          .aspectMask = image.aspect, .levelCount = 1, .baseArrayLayer = layer, .layerCount = 1}};
+  VkImageView view;
+  VK_CHECK(vkCreateImageView(c.device, &info, nullptr, &view));
+  return view;
 }
 
 void destroyImage(const GpuContext &c, Image &img) {
@@ -83,7 +112,7 @@ VkImageMemoryBarrier2 imageBarrier(const Image &image, std::uint32_t baseLevel,
           .subresourceRange = {.aspectMask = image.aspect,
                                .baseMipLevel = baseLevel,
                                .levelCount = levels,
-                               .layerCount = 1}};
+                               .layerCount = image.layers}};
 }
 
 void transitionImage(VkCommandBuffer cmd, const Image &image, VkImageLayout from, VkImageLayout to,

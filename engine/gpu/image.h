@@ -1,5 +1,6 @@
 #pragma once
-// 2D images with their own memory and one view covering every mip level, plus layout
+// 2D images (and 2D arrays) with their own memory and one view covering every mip level and
+// layer, plus layout
 // transitions and sampled-texture upload through a staging buffer.
 #include <cstdint>
 
@@ -17,14 +18,22 @@ struct Image {
   VkExtent2D extent{};
   std::uint32_t mipLevels = 1;
   VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+  std::uint32_t layers = 1; // > 1: `view` is a 2D-array view
 };
 
 Image createImage2D(const GpuContext &c, VkFormat format, VkExtent2D extent,
                     VkImageUsageFlags usage, std::uint32_t mipLevels = 1,
                     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
+// A 2D array of `layers` layers, one mip level; `view` covers every layer (VK_IMAGE_VIEW_TYPE_2D_
+// ARRAY, even for one layer, as sampler2DArray* needs).
+Image createImage2DArray(const GpuContext &c, VkFormat format, VkExtent2D extent,
+                         std::uint32_t layers, VkImageUsageFlags usage);
+// A 2D view of one layer (an attachment for rendering into it); the caller destroys it.
+VkImageView createLayerView(const GpuContext &c, const Image &image, std::uint32_t layer);
 void destroyImage(const GpuContext &c, Image &image);
 
-// A layout-transition barrier (synchronization2) for mip levels [baseLevel, baseLevel + levels).
+// A layout-transition barrier (synchronization2) for mip levels [baseLevel, baseLevel + levels),
+// every layer.
 VkImageMemoryBarrier2 imageBarrier(const Image &image, std::uint32_t baseLevel,
                                    std::uint32_t levels, VkImageLayout from, VkImageLayout to,
                                    VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,

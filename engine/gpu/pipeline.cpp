@@ -118,11 +118,14 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
       .depthCompareOp = desc.depthCompare};
   const VkPipelineColorBlendAttachmentState blendAttachment{
       .blendEnable = VK_FALSE,
-      .colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                        VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT};
+      .colorWriteMask = desc.colorWrite ? VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                              VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT
+                                        : VkColorComponentFlags(0)};
+  // colorFormat UNDEFINED: a depth-only pipeline (the shadow pass), no colour attachment.
+  const std::uint32_t colorAttachments = desc.colorFormat == VK_FORMAT_UNDEFINED ? 0u : 1u;
   const VkPipelineColorBlendStateCreateInfo blend{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-      .attachmentCount = 1,
+      .attachmentCount = colorAttachments,
       .pAttachments = &blendAttachment};
   const VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
                                           VK_DYNAMIC_STATE_FRONT_FACE};
@@ -134,12 +137,12 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
   const VkPipelineRenderingCreateInfo rendering{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
       .pNext = &fb.info,
-      .colorAttachmentCount = 1,
+      .colorAttachmentCount = colorAttachments,
       .pColorAttachmentFormats = &desc.colorFormat,
       .depthAttachmentFormat = desc.depthFormat};
   const VkGraphicsPipelineCreateInfo info{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
                                           .pNext = &rendering,
-                                          .stageCount = 2,
+                                          .stageCount = desc.fragmentShader ? 2u : 1u,
                                           .pStages = stages,
                                           .pVertexInputState = &vertexInput,
                                           .pInputAssemblyState = &inputAssembly,

@@ -30,12 +30,13 @@ struct GraphicsPipelineDesc {
   std::vector<SpecConstant> specialization; // given to both stages
   VkPipelineLayout layout = VK_NULL_HANDLE;
   std::uint32_t vertexInputs = kVertexPosition | kVertexNormal;
-  VkFormat colorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+  VkFormat colorFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // UNDEFINED: depth only
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
   bool depthWrite = true;
+  bool colorWrite = true; // false: colour write mask 0 (an attachment bound but never written)
 };
 
 // What the driver reports about a creation (pipeline creation feedback, core in Vulkan 1.3).

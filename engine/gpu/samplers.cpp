@@ -1,5 +1,6 @@
 #include "gpu/samplers.h"
 
+#include "gpu/image.h"
 #include "gpu/vk_check.h"
 
 namespace sl {
@@ -32,6 +33,21 @@ SamplerSet createSamplerSet(const GpuContext &c) {
                                    .borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK};
     VK_CHECK(vkCreateSampler(c.device, &info, nullptr, &set.samplers[i]));
   }
+  set.shadowLinear =
+      supportsFormat(c, VK_FORMAT_D32_SFLOAT, VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT);
+  const VkFilter filter = set.shadowLinear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+  const VkSamplerCreateInfo shadow{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
+                                   .magFilter = filter,
+                                   .minFilter = filter,
+                                   .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                   .addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                   .addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                   .addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                                   .compareEnable = VK_TRUE,
+                                   .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                   .maxLod = 0.0f,
+                                   .borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE};
+  VK_CHECK(vkCreateSampler(c.device, &shadow, nullptr, &set.shadowCompare));
   return set;
 }
 
@@ -40,6 +56,8 @@ void destroySamplerSet(const GpuContext &c, SamplerSet &set) {
     if (s) vkDestroySampler(c.device, s, nullptr);
     s = VK_NULL_HANDLE;
   }
+  if (set.shadowCompare) vkDestroySampler(c.device, set.shadowCompare, nullptr);
+  set.shadowCompare = VK_NULL_HANDLE;
 }
 
 } // namespace sl

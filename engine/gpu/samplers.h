@@ -24,6 +24,10 @@ const char *toString(StockSampler s);
 
 struct SamplerSet {
   std::array<VkSampler, std::size_t(StockSampler::Count)> samplers{};
+  // Shadow maps: depth comparison (reference ≤ stored is lit), clamp to an opaque white border
+  // (outside a map is lit), bilinear where the device filters D32 linearly (a 2×2 PCF per tap).
+  VkSampler shadowCompare = VK_NULL_HANDLE;
+  bool shadowLinear = false;
   VkSampler get(StockSampler s) const { return samplers[std::size_t(s)]; }
 };
 

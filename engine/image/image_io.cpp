@@ -6,7 +6,8 @@
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
-#include <unistd.h>
+
+#include "core/atomic_file.h"
 
 namespace sl {
 
@@ -18,10 +19,6 @@ std::string lowerExtension(const fs::path &p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
   return e;
-}
-
-fs::path temporaryPath(const fs::path &path) {
-  return path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
 }
 
 // Writes `pixels` (channels × width × height of `type`) to a temporary file in the format that
@@ -36,7 +33,7 @@ Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_
   if (srgb) spec.attribute("oiio:ColorSpace", "sRGB");
   if (pngCompression >= 0) spec.attribute("png:compressionLevel", std::min(pngCompression, 9));
   if (type == OIIO::TypeDesc::FLOAT && channels == 4) spec.alpha_channel = 3;
-  const fs::path tmp = temporaryPath(path);
+  const fs::path tmp = temporaryPathBeside(path);
   if (!out->open(tmp.string(), spec))
     return Error{fmt::format("{}: cannot write: {}", path.string(), out->geterror())};
   const bool wrote = out->write_image(type, pixels);

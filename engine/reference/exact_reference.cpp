@@ -1,6 +1,7 @@
 #include "reference/exact_reference.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "scene/transform.h"
 #include "shading/lighting.h"
 #include "shading/pack.h"
+#include "shading/shadow_views.h"
 
 namespace sl {
 namespace {
@@ -32,7 +34,9 @@ struct Ray {
 // The nearest visible surface point found so far, in the space of the ray it was found with.
 struct Hit {
   double t = kInfinity;
-  dvec3 normal{0.0}; // outward, not unit
+  dvec3 normal{0.0};    // outward, not unit
+  bool anySide = false; // shadow rays: a surface blocks light from either side, as the GPU's
+                        // shadow pass draws both faces
 };
 
 // Keeps (t, normal) when it is in [0, tMax], nearer than `hit`, and seen from outside: the ray
@@ -41,8 +45,8 @@ struct Hit {
 // The sign of dot(direction, normal) does not change under an affine map (the normal maps with
 // the inverse-transpose), so it is tested in object space.
 void consider(double t, const dvec3 &normal, const Ray &ray, double tMax, Hit &hit) {
-  if (t >= 0.0 && t <= tMax && t < hit.t && glm::dot(ray.direction, normal) < 0.0)
-    hit = {t, normal};
+  if (t >= 0.0 && t <= tMax && t < hit.t && (hit.anySide || glm::dot(ray.direction, normal) < 0.0))
+    hit = {t, normal, hit.anySide};
 }
 
 // Real roots of a·t² + 2b·t + c = 0, ascending, given disc = b² − a·c (callers that can compute
@@ -323,9 +327,98 @@ void intersect(const MeshDesc &mesh, const Ray &ray, double tMax, Hit &hit) {
   }
 }
 
+// Shadow rays: light i reaches p unless a surface lies between p (lifted off its surface) and
+// the light. Only lights that cast shadows (GpuLight.position.w > 0) are tested.
+struct ShadowRays final : ShadowOracle {
+  std::vector<ExactObject> objects;
+  gpud::GpuFrame frame;
+  ShadowRays(std::vector<ExactObject> o, const gpud::GpuFrame &f)
+      : objects(std::move(o)), frame(f) {}
+
+  double visibility(std::uint32_t index, dvec3 p, dvec3 n, dvec3 l, double d) const override {
+    if (frame.lights[index].position.w < 0.5) return 1.0;
+    return blocked(p, n, l, d) ? 0.0 : 1.0;
+  }
+
+  bool blocked(dvec3 p, dvec3 n, dvec3 l, double d) const {
+    const double eps = 1e-7 * (1.0 + glm::length(p));
+    const dvec3 origin = p + n * (glm::dot(n, l) >= 0.0 ? eps : -eps);
+    const double tMax = d > 0.0 ? d - eps : kInfinity;
+    for (const ExactObject &obj : objects) {
+      const Ray local{dvec3(obj.worldToObject * glm::dvec4(origin, 1.0)),
+                      dvec3(obj.worldToObject * glm::dvec4(l, 0.0))};
+      Hit hit;
+      hit.anySide = true;
+      intersect(obj.mesh, local, tMax, hit);
+      if (hit.t < tMax) return true;
+    }
+    return false;
+  }
+};
+
+// Whether p, on a surface with unit normal n, lies within `texels` shadow-map texels of a shadow
+// edge of some shadowed light: the shadow rays from p and from the four points one band away in
+// the light's map plane (moved back along l onto p's tangent plane) disagree.
+struct ShadowBand {
+  const ShadowRays &rays;
+  std::array<gpu::GpuShadowView, gpu::kMaxShadowViews> views;
+  double texels;
+
+  double texelSize(std::uint32_t first, dvec3 p) const {
+    gpu::GpuShadowView v = views[first];
+    if (v.origin.w > 1.5) { // a cube: the face that holds p (shadow.glsl cubeFace)
+      const dvec3 r = p - dvec3(v.origin), a = glm::abs(r);
+      const std::uint32_t face = a.x >= a.y && a.x >= a.z ? (r.x > 0 ? 0 : 1)
+                                 : a.y >= a.z             ? (r.y > 0 ? 2 : 3)
+                                                          : (r.z > 0 ? 4 : 5);
+      v = views[first + face];
+    }
+    if (v.origin.w < 0.5) return v.params.x;
+    return v.params.x * std::max(glm::dot(p - dvec3(v.origin), dvec3(v.axis)), 0.0);
+  }
+
+  bool at(dvec3 p, dvec3 n) const {
+    const gpud::GpuFrame &f = rays.frame;
+    const std::uint32_t first = f.lightCounts.x,
+                        count = f.lightCounts.y + f.lightCounts.z + f.lightCounts.w;
+    for (std::uint32_t i = first; i < first + count; ++i) {
+      const gpud::GpuLight &light = f.lights[i];
+      if (light.position.w < 0.5) continue;
+      const bool directional = i < first + f.lightCounts.y;
+      auto toLight = [&](dvec3 q, double &d) {
+        if (directional) {
+          d = 0.0;
+          return -dvec3(light.direction);
+        }
+        const dvec3 v = dvec3(light.position) - q;
+        d = glm::length(v);
+        return v / std::max(d, 1e-300);
+      };
+      double d;
+      const dvec3 l = toLight(p, d);
+      const double ndotl = glm::dot(n, l);
+      if (ndotl <= 1e-6) continue; // unlit by it anyway: no shadow edge to see
+      const bool lit = !rays.blocked(p, n, l, d);
+      const double w = texels * texelSize(std::uint32_t(light.position.w) - 1, p);
+      const dvec3 t1 =
+          glm::normalize(glm::cross(l, std::abs(l.y) < 0.9 ? dvec3(0, 1, 0) : dvec3(1, 0, 0)));
+      const dvec3 t2 = glm::cross(l, t1);
+      for (const dvec3 &t : {t1, -t1, t2, -t2}) {
+        const dvec3 q = p + w * t - (w * glm::dot(t, n) / ndotl) * l;
+        double dq;
+        const dvec3 lq = toLight(q, dq);
+        if (rays.blocked(q, n, lq, dq) == lit) return true;
+      }
+    }
+    return false;
+  }
+};
+
 struct Renderer {
   const std::vector<ExactObject> &objects;
   const gpud::GpuFrame &frame;
+  const ShadowRays *shadows; // null: no light casts shadows
+  const ShadowBand *band;    // null: no band mask wanted
   glm::dmat4 clipToWorld;
   dvec3 eye;
   dvec3 background;
@@ -342,8 +435,9 @@ struct Renderer {
     return shadingd::skyRadiance(frame.environment, dir); // image environments: refused
   }
 
-  // The colour seen through framebuffer position (fx, fy), or nothing.
-  bool trace(double fx, double fy, dvec3 &colour) const {
+  // The colour seen through framebuffer position (fx, fy), or nothing; `inBand` (if given) says
+  // whether the surface point is within the shadow band.
+  bool trace(double fx, double fy, dvec3 &colour, bool *inBand = nullptr) const {
     const double x = fx / width * 2.0 - 1.0, y = fy / height * 2.0 - 1.0;
     const glm::dvec4 nearH = clipToWorld * glm::dvec4(x, y, 0.0, 1.0);
     const glm::dvec4 farH = clipToWorld * glm::dvec4(x, y, 1.0, 1.0);
@@ -371,11 +465,14 @@ struct Renderer {
     // fallback, facing the viewer, only guards the impossible.
     const dvec3 n = shadingd::safeNormalize(obj.normalMat * glm::normalize(best.normal),
                                             -glm::normalize(world.direction));
-    colour = shadingd::shadeSurface(obj.material, p, n, eye, frame);
+    colour = shadingd::shadeSurface(obj.material, p, n, eye,
+                                    shadingd::ShadingFrame(frame, nullptr, shadows));
+    if (inBand) *inBand = band && band->at(p, n);
     return true;
   }
 
-  void renderRow(std::uint32_t py, std::uint32_t samplesPerAxis, ImageF &image) const {
+  void renderRow(std::uint32_t py, std::uint32_t samplesPerAxis, ImageF &image,
+                 std::vector<std::uint8_t> &bandMask) const {
     const std::uint32_t samples = samplesPerAxis * samplesPerAxis;
     for (std::uint32_t px = 0; px < image.width; ++px) {
       dvec3 sum(0.0);
@@ -385,7 +482,9 @@ struct Renderer {
           const double fx = px + (i + 0.5) / samplesPerAxis;
           const double fy = py + (j + 0.5) / samplesPerAxis;
           dvec3 colour;
-          if (trace(fx, fy, colour)) {
+          bool inBand = false;
+          if (trace(fx, fy, colour, &inBand)) {
+            if (inBand) bandMask[std::size_t(py) * image.width + px] = 1;
             sum += colour;
             ++hits;
           } else {
@@ -419,9 +518,21 @@ ExactReferenceResult renderExactReference(const Scene &scene,
   std::vector<ExactObject> objects;
   objects.reserve(scene.objects.size());
   for (const Object &object : scene.objects) objects.push_back(prepareObject(scene, object));
+  const ShadowLayout layout = shadowLayout(scene);
+  std::unique_ptr<ShadowRays> shadows;
+  std::unique_ptr<ShadowBand> band;
+  if (layout.any()) {
+    shadows = std::make_unique<ShadowRays>(objects, *frame);
+    if (options.shadowBandTexels > 0.0)
+      band = std::make_unique<ShadowBand>(ShadowBand{
+          *shadows, fitShadowViews(scene, layout, worldBounds(scene)), options.shadowBandTexels});
+  }
+  result.shadowBand.assign(std::size_t(width) * height, 0);
 
   const Renderer renderer{objects,
                           *frame,
+                          shadows.get(),
+                          band.get(),
                           glm::inverse(glm::dmat4(viewProj)),
                           dvec3(frame->eye),
                           dvec3(scene.output.background),
@@ -432,7 +543,7 @@ ExactReferenceResult renderExactReference(const Scene &scene,
   std::atomic<std::uint32_t> nextRow{0};
   auto work = [&] {
     for (std::uint32_t y = nextRow++; y < height; y = nextRow++)
-      renderer.renderRow(y, samplesPerAxis, result.image);
+      renderer.renderRow(y, samplesPerAxis, result.image, result.shadowBand);
   };
   const unsigned workers = std::min<unsigned>(threads, height);
   std::vector<std::thread> pool;
@@ -443,6 +554,14 @@ ExactReferenceResult renderExactReference(const Scene &scene,
 
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+std::unique_ptr<ShadowOracle> makeShadowRays(const Scene &scene) {
+  if (!shadowLayout(scene).any() || !exactReferenceSupports(scene)) return nullptr;
+  std::vector<ExactObject> objects;
+  for (const Object &object : scene.objects) objects.push_back(prepareObject(scene, object));
+  const auto frame = std::make_unique<gpud::GpuFrame>(toDouble(packFrame(scene, glm::mat4(1.0f))));
+  return std::make_unique<ShadowRays>(std::move(objects), *frame);
 }
 
 Result<void> exactReferenceSupports(const Scene &scene) {

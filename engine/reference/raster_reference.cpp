@@ -1,5 +1,7 @@
 #include "reference/raster_reference.h"
 
+#include "reference/exact_reference.h"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -499,8 +501,11 @@ ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &o
     Result<CpuTexture> t = makeCpuTexture(scene.images.at(scene.environment.image), false);
     if (t) environmentImage = std::move(*t);
   }
+  // Shadows by the exact reference's shadow rays (analytic scenes; other scenes are drawn
+  // unshadowed): the raster reference emulates the pipelines, not the shadow maps' resolution.
+  const std::unique_ptr<ShadowOracle> shadows = makeShadowRays(scene);
   const auto frame = std::make_unique<shading::ShadingFrame>(
-      *gpuFrame, environmentImage ? &*environmentImage : nullptr);
+      *gpuFrame, environmentImage ? &*environmentImage : nullptr, shadows.get());
   const glm::vec3 eye = scene.camera.position;
   if (scene.environment.enabled) {
     // The GPU's sky pass: the ray through each pixel centre, unprojected with invViewProj.

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "shading/shadow_views.h"
+
 namespace sl {
 
 SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> override) {
@@ -26,11 +28,19 @@ SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> ov
   f.samples = scene.output.samples;
   f.environment = scene.environment.enabled;
   f.environmentImage = f.environment && scene.environment.type == EnvironmentType::Image;
+  const ShadowLayout shadows = shadowLayout(scene);
+  f.shadowLights = shadows.lights;
+  f.shadowViews = shadows.views;
+  f.shadowCubes = shadows.cubes;
+  f.shadowResolution = shadows.resolution;
   return f;
 }
 
 std::vector<std::string> framePasses(const SceneFeatures &f) {
   std::vector<std::string> passes;
+  if (f.shadowViews > 0)
+    passes.push_back(fmt::format("shadow (depth only: {} view(s) of {}×{}, every object in each)",
+                                 f.shadowViews, f.shadowResolution, f.shadowResolution));
   if (f.objects[std::size_t(ShadingMethod::Flat)] > 0)
     passes.push_back("flat-faces (compute: the model once per triangle of the flat objects)");
   passes.push_back(f.samples > 1
@@ -63,7 +73,12 @@ std::string describeFeatures(const SceneFeatures &f) {
                          "per fragment (sampling code only in their pipelines)\n",
                          f.images, f.texturedObjects, f.mappedPerVertex, f.mappedPerFragment)
            : std::string("textures: none (no sampling code)\n");
-  s += "not in this build: shadows\n";
+  s += f.shadowLights
+           ? fmt::format("shadows: {} light(s), {} map view(s) ({} cube(s) of six), {}×{} texels; "
+                         "the shadow test compiled into every lit pipeline\n",
+                         f.shadowLights, f.shadowViews, f.shadowCubes, f.shadowResolution,
+                         f.shadowResolution)
+           : std::string("shadows: none (no shadow pass, no shadow code)\n");
   s += "passes:\n";
   for (const std::string &p : framePasses(f)) s += "  " + p + "\n";
   return s;

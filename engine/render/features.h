@@ -28,6 +28,12 @@ struct SceneFeatures {
   std::uint32_t mappedPerVertex = 0;
   std::uint32_t mappedPerFragment = 0;
   std::uint32_t images = 0; // decoded texture images
+  // Lights that cast shadows, the shadow views (map layers) they take, of which in cubes, and
+  // the maps' resolution. None: no shadow pass, no shadow code in any pipeline.
+  std::uint32_t shadowLights = 0;
+  std::uint32_t shadowViews = 0;
+  std::uint32_t shadowCubes = 0;
+  std::uint32_t shadowResolution = 0;
 };
 
 SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> override = {});

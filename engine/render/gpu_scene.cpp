@@ -5,8 +5,9 @@
 
 #include <map>
 
-#include "gpu/descriptors.h"
 #include "core/log.h"
+#include "gpu/commands.h"
+#include "gpu/descriptors.h"
 #include "gpu/texture.h"
 #include "scene/mapping.h"
 #include "scene/object_mesh.h"
@@ -74,6 +75,33 @@ void uploadTextures(const Renderer &r, const Scene &scene, GpuScene &s,
     }
   }
 }
+// The shadow-map array and its views' buffer; left in SHADER_READ_ONLY_OPTIMAL, the layout the
+// frame's shadow pass starts from and returns to.
+void uploadShadowMaps(const Renderer &r, const Scene &scene, GpuScene &s) {
+  const GpuContext &c = *r.context;
+  s.shadowLayout = shadowLayout(scene);
+  const std::uint32_t res = s.shadowLayout.any() ? s.shadowLayout.resolution : 1u;
+  s.shadowMap =
+      createImage2DArray(c, kShadowMapFormat, {res, res}, std::max(s.shadowLayout.views, 1u),
+                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+  for (std::uint32_t i = 0; i < s.shadowLayout.views; ++i)
+    s.shadowLayerViews.push_back(createLayerView(c, s.shadowMap, i));
+
+  VkCommandBuffer cmd = beginOneShot(c);
+  transitionImage(cmd, s.shadowMap, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  endOneShot(c, cmd);
+  s.shadowViews = createBuffer(c, sizeof(gpu::GpuShadowView) * gpu::kMaxShadowViews,
+                               VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::HostVisible);
+  std::memset(s.shadowViews.mapped, 0, sizeof(gpu::GpuShadowView) * gpu::kMaxShadowViews);
+  writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingShadows, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                        s.shadowViews);
+  writeImageDescriptor(c, s.descriptorSet, gpu::kBindingShadowMaps, s.shadowMap.view,
+                       r.samplers.shadowCompare);
+}
+
 } // namespace
 
 GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Mesh> *meshes) {
@@ -127,6 +155,7 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
                        .textureSet = materialSets[obj.material],
                        .flatTextureSet = flatSets[obj.material]});
     s.triangleCount += mesh.triangleCount();
+    growBounds(s.bounds, mesh, model);
     vertices.insert(vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
     indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
     faces.insert(faces.end(), meshFaces.begin(), meshFaces.end());
@@ -184,6 +213,7 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
   }
   writeImageDescriptor(c, s.descriptorSet, gpu::kBindingEnvironment, environmentView,
                        environmentSampler);
+  uploadShadowMaps(r, scene, s);
   return s;
 }
 
@@ -195,7 +225,10 @@ void destroyGpuScene(const Renderer &r, GpuScene &s) {
   if (s.texturePool) vkDestroyDescriptorPool(c.device, s.texturePool, nullptr);
   for (VkSampler sampler : s.samplers) vkDestroySampler(c.device, sampler, nullptr);
   for (Image &image : s.textures) destroyImage(c, image);
-  for (Buffer *b : {&s.vertices, &s.indices, &s.faces, &s.faceColors, &s.objects, &s.frame})
+  for (VkImageView view : s.shadowLayerViews) vkDestroyImageView(c.device, view, nullptr);
+  destroyImage(c, s.shadowMap);
+  for (Buffer *b :
+       {&s.vertices, &s.indices, &s.faces, &s.faceColors, &s.objects, &s.frame, &s.shadowViews})
     destroyBuffer(c, *b);
   s = GpuScene{};
 }
@@ -204,6 +237,10 @@ void updateFrame(GpuScene &s, const Scene &scene, float aspect) {
   const glm::mat4 viewProj = projectionMatrix(scene.camera, aspect) * viewMatrix(scene.camera);
   const gpu::GpuFrame frame = packFrame(scene, viewProj);
   std::memcpy(s.frame.mapped, &frame, sizeof frame); // host-visible and coherent
+  if (s.shadowLayout.any()) {
+    const auto views = fitShadowViews(scene, s.shadowLayout, s.bounds);
+    std::memcpy(s.shadowViews.mapped, views.data(), sizeof views);
+  }
 }
 
 } // namespace sl

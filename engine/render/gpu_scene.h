@@ -12,6 +12,7 @@
 #include "render/renderer.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
+#include "shading/shadow_views.h"
 
 namespace sl {
 
@@ -52,6 +53,15 @@ struct GpuScene {
   VkDescriptorSet whiteSet = VK_NULL_HANDLE;
   std::vector<DrawItem> draws;
   std::uint64_t triangleCount = 0;
+  // Shadow maps (shadow_views.h): one depth layer per view and a 2D view of each layer to render
+  // into, the views' matrices (rewritten every frame: lights move), and the world bounds the
+  // views are fitted to. A scene without shadows gets a 1×1 map that is never rendered, so every
+  // pipeline sees the same descriptor layout.
+  ShadowLayout shadowLayout;
+  Bounds bounds;
+  Image shadowMap;
+  std::vector<VkImageView> shadowLayerViews;
+  Buffer shadowViews; // GpuShadowView[kMaxShadowViews], host-visible
 };
 
 // Builds every object's mesh from its MeshDesc, or takes meshes[i] for objects[i] when given
@@ -60,7 +70,7 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene,
                      const std::vector<Mesh> *meshes = nullptr);
 void destroyGpuScene(const Renderer &r, GpuScene &s);
 
-// Camera and lights for the next frame (aspect = width / height of the target).
+// Camera, lights and shadow views for the next frame (aspect = width / height of the target).
 void updateFrame(GpuScene &s, const Scene &scene, float aspect);
 
 } // namespace sl

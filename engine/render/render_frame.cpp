@@ -15,8 +15,8 @@ PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
 }
 
 PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightCounts &lights,
-                              const Scene &scene, const FrameOptions &o, VkFormat format,
-                              std::uint32_t samples) {
+                              const Scene &scene, const GpuScene &s, const FrameOptions &o,
+                              VkFormat format, std::uint32_t samples) {
   const bool environment =
       scene.environment.enabled && (d.material.effects.x > 0.0f || d.material.effects.y > 0.0f);
   return {.kind = kind,
@@ -27,7 +27,70 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
           .samples = samples,
           .environment = (environment || o.compileAllEffects) && kind != PipelineKind::Constant,
           .texture = kind == PipelineKind::Constant ? gpu::kTextureNone : d.texture,
-          .proxy = kind == PipelineKind::Constant ? 0u : d.proxy};
+          .proxy = kind == PipelineKind::Constant ? 0u : d.proxy,
+          .shadows =
+              (s.shadowLayout.any() || o.compileAllEffects) && kind != PipelineKind::Constant};
+}
+
+// Every object's depth from each shadow view, into that view's layer of the shadow-map array.
+void recordShadowPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd) {
+  if (!s.shadowLayout.any()) return;
+  // The previous frame's reads have completed (beginFrame waited); the old contents are not kept.
+  transitionImage(
+      cmd, s.shadowMap, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+      VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  const PipelineVariantKey key{.kind = PipelineKind::Shadow,
+                               .lights = {},
+                               .specular = SpecularModel::Phong,
+                               .colorFormat = VK_FORMAT_UNDEFINED,
+                               .shadows = true};
+  const VkPipeline pipeline = graphicsPipeline(r, key);
+  const VkExtent2D extent = s.shadowMap.extent;
+  const VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, extent};
+  for (std::uint32_t view = 0; view < s.shadowLayout.views; ++view) {
+    const VkRenderingAttachmentInfo depth{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+                                          .imageView = s.shadowLayerViews[view],
+                                          .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                          .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                          .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+                                          .clearValue = {.depthStencil = {1.0f, 0}}};
+    const VkRenderingInfo rendering{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
+                                    .renderArea = {{0, 0}, extent},
+                                    .layerCount = 1,
+                                    .pDepthAttachment = &depth};
+    vkCmdBeginRendering(cmd, &rendering);
+    // Bound inside each rendering scope, as the main pass does.
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
+                            &s.descriptorSet, 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout,
+                            gpu::kTextureSet, 1, &s.whiteSet, 0, nullptr);
+    if (!s.draws.empty()) {
+      const VkDeviceSize zero = 0;
+      vkCmdBindVertexBuffers(cmd, 0, 1, &s.vertices.buffer, &zero);
+      vkCmdBindIndexBuffer(cmd, s.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    }
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE); // no culling: winding is moot
+    for (const DrawItem &d : s.draws) {
+      const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, view, 0), d.material};
+      vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
+      vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    }
+    vkCmdEndRendering(cmd);
+  }
+  transitionImage(cmd, s.shadowMap, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 }
 
 void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
@@ -46,7 +109,7 @@ void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkComman
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.pipelineLayout,
                               gpu::kTextureSet, 1, &(boundTexture = d.flatTextureSet), 0, nullptr);
     VkPipeline p = flatComputePipeline(
-        r, variantFor(d, PipelineKind::Flat, lights, scene, o, VK_FORMAT_UNDEFINED, 1));
+        r, variantFor(d, PipelineKind::Flat, lights, scene, s, o, VK_FORMAT_UNDEFINED, 1));
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bound = p);
     const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
@@ -68,7 +131,10 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   // The previous frame has completed (beginFrame waited), so the uniform block is free to rewrite.
   updateFrame(s, scene, float(target.extent.width) / float(target.extent.height));
   beginTimestamp(cmd, r.timestamps, 0);
+  // The shadow pass is inside the statistics query, so they count its invocations too: lavapipe
+  // (Mesa 22.3) crashes drawing before the frame's statistics query has begun.
   beginStatistics(cmd, r.statistics);
+  recordShadowPass(r, s, cmd);
   recordFlatPass(r, s, scene, cmd, lights, o);
 
   const bool msaa = target.samples > VK_SAMPLE_COUNT_1_BIT;
@@ -129,7 +195,7 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   VkDescriptorSet boundTexture = VK_NULL_HANDLE;
   for (const DrawItem &d : s.draws) {
     const PipelineKind kind = kindFor(d, o);
-    VkPipeline p = graphicsPipeline(r, variantFor(d, kind, lights, scene, o, target.color.format,
+    VkPipeline p = graphicsPipeline(r, variantFor(d, kind, lights, scene, s, o, target.color.format,
                                                   std::uint32_t(target.samples)));
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
     if (d.textureSet != boundTexture)

@@ -1,7 +1,8 @@
 #pragma once
 // Records, submits and waits for one frame of a scene into an offscreen target:
-//   [flat pass: compute colour per triangle] -> barrier -> draw every object with its pipeline
-//   -> copy the colour image into the target's readback buffer.
+//   [shadow pass: depth of every object from each shadow view] -> [flat pass: compute colour per
+//   triangle] -> barrier -> draw every object with its pipeline -> copy the colour image into the
+//   target's readback buffer. The bracketed passes are recorded only when the scene needs them.
 // The whole command buffer is bracketed by timestamps; pipeline statistics are gathered where the
 // device has them.
 #include <optional>
@@ -17,8 +18,9 @@ struct FrameOptions {
   std::optional<ShadingMethod> shading; // overrides every object's method
   bool constantColor = false;           // draw everything with the Constant (unlit) pipeline
   bool readback = true;                 // copy the colour into the target's readback buffer
-  // Benchmarks only: compile the environment code into every pipeline, whether or not a material
-  // uses it (the "everything compiled in, disabled at run time" comparison of docs/benchmarks.md).
+  // Benchmarks only: compile the environment and shadow code into every pipeline, whether or not
+  // the scene uses it (the "everything compiled in, disabled at run time" comparison of
+  // docs/benchmarks.md). Lights without shadows skip the shadow test by a uniform branch.
   bool compileAllEffects = false;
   std::uint32_t naive = 0; // gpu::kNaive* bits: negative controls for the checker's tests
 };

@@ -12,26 +12,28 @@ namespace sl {
 namespace {
 
 constexpr const char *kShaderFiles[] = {
-    "position.vert", "flat.vert",  "flat_faces.comp", "flat.frag", "constant.frag", "gouraud.vert",
-    "gouraud.frag",  "phong.vert", "phong.frag",      "sky.vert",  "sky.frag"};
+    "position.vert", "flat.vert",    "flat_faces.comp", "flat.frag",  "constant.frag",
+    "gouraud.vert",  "gouraud.frag", "phong.vert",      "phong.frag", "sky.vert",
+    "sky.frag",      "shadow.vert",  "shadow.frag"};
 
 } // namespace
 
 std::vector<DescriptorBinding> descriptorBindings() {
   const VkShaderStageFlags all =
       VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
-  return {
-      {std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
-      {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, all},
-      {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-       VK_SHADER_STAGE_COMPUTE_BIT},
-      {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-       VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT},
-      {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-       VK_SHADER_STAGE_VERTEX_BIT},
-      {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-       VK_SHADER_STAGE_VERTEX_BIT},
-      {std::uint32_t(gpu::kBindingEnvironment), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, all}};
+  return {{std::uint32_t(gpu::kBindingFrame), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
+          {std::uint32_t(gpu::kBindingObjects), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, all},
+          {std::uint32_t(gpu::kBindingFaces), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_COMPUTE_BIT},
+          {std::uint32_t(gpu::kBindingFaceColors), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT},
+          {std::uint32_t(gpu::kBindingVertices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_VERTEX_BIT},
+          {std::uint32_t(gpu::kBindingIndices), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+           VK_SHADER_STAGE_VERTEX_BIT},
+          {std::uint32_t(gpu::kBindingEnvironment), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, all},
+          {std::uint32_t(gpu::kBindingShadows), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
+          {std::uint32_t(gpu::kBindingShadowMaps), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, all}};
 }
 
 std::vector<DescriptorBinding> textureBindings() {
@@ -50,20 +52,23 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecNaive), k.naive},
           {std::uint32_t(gpu::kSpecEnvironment), k.environment ? 1u : 0u},
           {std::uint32_t(gpu::kSpecTexture), k.texture},
-          {std::uint32_t(gpu::kSpecProxy), k.proxy}};
+          {std::uint32_t(gpu::kSpecProxy), k.proxy},
+          {std::uint32_t(gpu::kSpecShadows), k.shadows ? 1u : 0u}};
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
   constexpr const char *proxies[] = {"plane", "cylinder", "sphere", "box"};
+  if (k.kind == PipelineKind::Shadow) return "shadow (depth only)";
   return fmt::format(
-      "{}{} a{} d{} p{} s{} {}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
+      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
       k.lights.directional, k.lights.point, k.lights.spot,
       k.specular == SpecularModel::Blinn ? "blinn" : "phong",
       k.naive ? fmt::format(" naive{}", k.naive) : "",
       k.samples > 1 ? fmt::format(" msaa{}", k.samples) : "", k.environment ? " environment" : "",
       k.texture == gpu::kTextureMesh    ? " textured"
       : k.texture == gpu::kTextureProxy ? fmt::format(" mapped-{}", proxies[k.proxy % 4])
-                                        : "");
+                                        : "",
+      k.shadows ? " shadows" : "");
 }
 
 } // namespace
@@ -80,6 +85,8 @@ const char *toString(PipelineKind kind) {
     return "constant";
   case PipelineKind::Sky:
     return "sky";
+  case PipelineKind::Shadow:
+    return "shadow";
   }
   return "?";
 }
@@ -159,6 +166,14 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
     desc.cullMode = VK_CULL_MODE_NONE;
     desc.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL; // only where depth is still the cleared 1
     desc.depthWrite = false;
+    break;
+  case PipelineKind::Shadow:
+    desc.vertexShader = r.shaders.at("shadow.vert");
+    desc.fragmentShader = r.shaders.at("shadow.frag");
+    desc.vertexInputs = kVertexPosition;
+    desc.depthFormat = kShadowMapFormat;
+
+    desc.cullMode = VK_CULL_MODE_NONE; // open meshes cast shadows from both sides
     break;
   case PipelineKind::Constant:
     desc.vertexShader = r.shaders.at("position.vert");

@@ -22,10 +22,14 @@
 
 namespace sl {
 
+// The shadow maps' depth format: D32 is sampled with depth comparison on every device.
+inline constexpr VkFormat kShadowMapFormat = VK_FORMAT_D32_SFLOAT;
+
 // What a draw's pipeline does. Flat, Gouraud and Phong are the three shading methods; Constant
 // (material diffuse colour, no lighting) is the cost floor the benchmarks compare against.
 // Sky draws the procedural environment behind everything (scenes with an environment only).
-enum class PipelineKind : std::uint32_t { Flat, Gouraud, Phong, Constant, Sky };
+// Shadow renders the shadow maps' depth (scenes with a light that casts shadows only).
+enum class PipelineKind : std::uint32_t { Flat, Gouraud, Phong, Constant, Sky, Shadow };
 const char *toString(PipelineKind kind);
 PipelineKind toPipelineKind(ShadingMethod method);
 
@@ -40,11 +44,12 @@ struct PipelineVariantKey {
   bool environment = false;  // the material reflects or refracts the scene's environment
   std::uint32_t texture = gpu::kTextureNone; // gpu::kTexture*: how the material is textured
   std::uint32_t proxy = 0;                   // kTextureProxy: the proxy (kProxy*, mapping.h)
+  bool shadows = false;                      // some light casts shadows: shadow.glsl compiled in
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
                         k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples, k.environment,
-                        k.texture, k.proxy);
+                        k.texture, k.proxy, k.shadows);
     };
     return t(*this) < t(o);
   }

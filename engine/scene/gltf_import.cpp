@@ -1447,6 +1447,9 @@ std::uint32_t sceneImage(Converter &cv, int index) {
   Result<TextureImage> decoded =
       decodeTextureImage(image.image.data(), image.image.size(), name, image.mimeType, true);
   if (!decoded) fail(fmt::format("images[{}]: {}", index, oneLine(decoded.error().message)));
+  // An external file (not a buffer view or data URI): a scene file can refer to it too.
+  if (image.bufferView < 0 && !image.uri.empty() && image.uri.rfind("data:", 0) != 0)
+    decoded->source = imageFileSource(name, true);
   cv.out.scene.images.push_back(std::move(decoded.value()));
   const auto sceneIndex = std::uint32_t(cv.out.scene.images.size() - 1);
   cv.images.emplace(index, sceneIndex);

@@ -10,8 +10,7 @@
 
 namespace sl {
 
-void appendModel(Scene &scene, Scene &&model, const Transform &transform, const std::string &name,
-                 std::optional<std::uint32_t> material, std::optional<ShadingMethod> shading,
+void appendModel(Scene &scene, Scene &&model, ModelPlacement placement, const Transform &transform,
                  const std::function<std::optional<std::uint32_t>(const std::string &)> &override) {
   const auto imageBase = std::uint32_t(scene.images.size());
   const auto meshBase = std::uint32_t(scene.meshes.size());
@@ -21,23 +20,33 @@ void appendModel(Scene &scene, Scene &&model, const Transform &transform, const 
   std::vector<std::uint32_t> remap(model.materials.size());
   for (std::size_t i = 0; i < model.materials.size(); ++i) {
     Material &m = model.materials[i];
+    if (m.texture) m.texture->image += imageBase;
+    placement.imported.push_back(m);
     if (std::optional<std::uint32_t> named = override ? override(m.name) : std::nullopt) {
       remap[i] = *named;
+      placement.materials.push_back(std::nullopt);
       continue;
     }
-    if (m.texture) m.texture->image += imageBase;
     remap[i] = std::uint32_t(scene.materials.size());
+    placement.materials.push_back(remap[i]);
     scene.materials.push_back(std::move(m));
   }
+  const auto modelIndex = std::uint32_t(scene.models.size());
+  placement.objectCount = std::uint32_t(model.objects.size());
   for (Object &o : model.objects) {
     o.mesh.meshIndex += meshBase;
-    o.material = material ? *material : remap.at(o.material);
+    o.material = placement.material ? *placement.material : remap.at(o.material);
     o.transform = transform;
-    if (shading) o.shading = shading;
-    if (!name.empty()) o.name = o.name.empty() ? name : name + "/" + o.name;
+    if (placement.shading) o.shading = placement.shading;
+    if (!placement.name.empty())
+      o.name = o.name.empty() ? placement.name : placement.name + "/" + o.name;
+    o.model = modelIndex;
     scene.objects.push_back(std::move(o));
   }
-  for (Light &l : model.lights) scene.lights.push_back(std::move(l));
+  placement.lights = std::move(model.lights);
+  if (placement.lightsImported)
+    scene.lights.insert(scene.lights.end(), placement.lights.begin(), placement.lights.end());
+  scene.models.push_back(std::move(placement));
 }
 
 Camera framingCamera(glm::vec3 lo, glm::vec3 hi, float aspect) {
@@ -61,11 +70,11 @@ std::vector<Light> defaultLightRig() {
   Light ambient{.type = LightType::Ambient, .name = "default ambient"};
   ambient.ambient = glm::vec3(0.15f);
   Light key{.type = LightType::Directional, .name = "default key"};
-  key.direction = glm::normalize(glm::vec3(-0.5f, -0.7f, -0.6f));
+  key.direction = normalizedDirection(glm::vec3(-0.5f, -0.7f, -0.6f));
   key.diffuse = glm::vec3(0.85f);
   key.specular = glm::vec3(0.5f);
   Light fill{.type = LightType::Directional, .name = "default fill"};
-  fill.direction = glm::normalize(glm::vec3(0.7f, -0.2f, -0.4f));
+  fill.direction = normalizedDirection(glm::vec3(0.7f, -0.2f, -0.4f));
   fill.diffuse = glm::vec3(0.3f);
   return {ambient, key, fill};
 }
@@ -88,7 +97,7 @@ Result<Scene> sceneFromGltf(const std::filesystem::path &path,
   }
   if (model->scene.lights.empty()) scene.lights = defaultLightRig();
   scene.output.background = glm::vec3(0.05f);
-  appendModel(scene, std::move(model->scene), Transform{}, "", std::nullopt, std::nullopt, {});
+  appendModel(scene, std::move(model->scene), ModelPlacement{.file = path}, Transform{}, {});
   if (scene.lights.size() > gpu::kMaxLights)
     return Error{fmt::format("{}: {} lights; at most {} are supported", path.string(),
                              scene.lights.size(), gpu::kMaxLights)};

@@ -16,11 +16,12 @@
 namespace sl {
 
 // Moves the imported objects, meshes, images and materials of `model` into `scene`. Every object
-// gets `transform` (on top of its node matrix), `name` as a prefix, and `shading`. Its material is
-// `material` when given; else the scene material that `override(importedName)` returns; else
-// the imported one. Imported lights are appended too.
-void appendModel(Scene &scene, Scene &&model, const Transform &transform, const std::string &name,
-                 std::optional<std::uint32_t> material, std::optional<ShadingMethod> shading,
+// gets `transform` (on top of its node matrix), `placement.name` as a prefix, and
+// `placement.shading`. Its material is `placement.material` when given; else the scene material
+// that `override(importedName)` returns; else the imported one. Imported lights are appended too
+// when `placement.lightsImported`. The placement (file, name, material, shading, lightsImported
+// given; the rest filled in here) is appended to Scene::models.
+void appendModel(Scene &scene, Scene &&model, ModelPlacement placement, const Transform &transform,
                  const std::function<std::optional<std::uint32_t>(const std::string &)> &override);
 
 // A camera looking at the box [lo, hi] from the front (+z), slightly above and to the right, so

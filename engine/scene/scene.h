@@ -33,6 +33,17 @@ enum class LightType : std::uint32_t {
 };
 const char *toString(LightType type);
 
+// Shadow mapping of one light (docs/shadows.md): a depth map rendered from the light each frame,
+// tested per shaded point with a bias against self-shadowing ("acne") and filtered by PCF.
+struct LightShadows {
+  bool enabled = false;
+  std::uint32_t resolution = 1024; // texels per side of each map (directional, spot: one map;
+                                   // point: six, a cube); 16..8192
+  float bias = 1.0f;      // constant depth bias, in shadow-map texels at the receiver (≥ 0)
+  float slopeBias = 1.0f; // slope-scaled bias: times tan(angle between n and l), in texels (≥ 0)
+  std::uint32_t pcf = 3;  // PCF kernel width in taps (1, 3, 5, 7): 1 = one bilinear test
+};
+
 struct Light {
   LightType type = LightType::Point;
   std::string name;                        // optional, for messages and the viewer
@@ -44,6 +55,7 @@ struct Light {
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f}; // a, b, c of 1/(a + b·d + c·d²); a,b,c ≥ 0, sum > 0
   float cutoffDegrees = 45.0f;             // spot: half-angle of the cone, in [0, 180]
   float exponent = 0.0f;                   // spot: cos^e falloff inside the cone, ≥ 0
+  LightShadows shadows;                    // directional, point, spot
 };
 
 enum class SpecularModel : std::uint32_t {
@@ -61,6 +73,12 @@ struct TextureImage {
     Float32, // 16-bit and float sources, linear (16-bit sRGB colour is decoded on the CPU)
   };
   std::string name; // the file it came from, or a description ("checker 8"), for messages
+  // The scene-file texture fields that make these pixels, as a JSON object's text, so that a
+  // scene can be written back (scene_writer.h): {"image": FILE, "colorspace": "srgb"|"linear"}
+  // with FILE as opened (absolute or relative to the working directory), or a procedural
+  // pattern, e.g. {"checker": {"size": 4}}. Empty for pixels that have no file of their own (an
+  // image embedded in a glTF file) or were made in code.
+  std::string source;
   std::uint32_t width = 0;
   std::uint32_t height = 0;
   Encoding encoding = Encoding::Srgb8;
@@ -100,6 +118,7 @@ struct Mapping {
   float height = 2.0f;        // cylinder: v runs 0..1 over this height (> 0)
   glm::vec2 size{2.0f, 2.0f}; // plane and box: u, v run 0..1 over this extent (> 0)
   bool perFragment = false;   // centroid method only: evaluated per fragment in the shader
+  bool operator==(const Mapping &) const = default;
 };
 
 // A material's texture: which image, how it is sampled, and where its coordinates come from.
@@ -115,6 +134,7 @@ struct TextureRef {
   glm::vec2 offset{0.0f};
   float rotation = 0.0f;
   std::optional<Mapping> mapping; // generated coordinates instead of the mesh's UVs
+  bool operator==(const TextureRef &) const = default;
 };
 
 struct Material {
@@ -134,6 +154,7 @@ struct Material {
   glm::vec3 emissive{0.0f};          // added to the reflected light (glTF emissiveFactor)
   std::optional<TextureRef> texture; // modulates kd and ka
   bool hasEffects() const { return reflect > 0.0f || refractAmount > 0.0f; }
+  bool operator==(const Material &) const = default;
 };
 
 enum class EnvironmentType : std::uint32_t { Sky, Image };
@@ -185,6 +206,7 @@ struct Object {
   // file, already multiplied out. Identity for objects written in a scene file.
   glm::mat4 parent{1.0f};
   std::optional<ShadingMethod> shading; // overrides Output::shading
+  std::optional<std::uint32_t> model;   // imported from a glTF file: index into Scene::models
 };
 
 struct Camera {
@@ -206,6 +228,24 @@ struct Output {
   std::uint32_t samples = 1;  // MSAA samples per pixel: a power of two the device supports
 };
 
+// A glTF file placed in the scene — a scene file's `"mesh": {"type": "gltf"}` object, or the model
+// of a scene made from one file — as appendModel (gltf_scene.h) added it: what a scene writer
+// needs to place it again (scene_writer.h) and to tell edits from what the file defines.
+struct ModelPlacement {
+  std::filesystem::path file;            // as opened (absolute or relative to the working dir)
+  std::string name;                      // the placement's name: its objects' names' prefix
+  std::optional<std::uint32_t> material; // the placement's material, instead of the imported ones
+  std::optional<ShadingMethod> shading;  // the placement's shading, on each of its objects
+  bool lightsImported = true;            // false: the file's lights were left out
+  std::uint32_t objectCount = 0;         // its objects, consecutive in Scene::objects
+  std::vector<Material> imported;        // the file's materials as imported (texture images as
+                                         // Scene::images indices)
+  // Imported material i is Scene::materials[*materials[i]], its own copy; nullopt where a scene
+  // material of the same name replaced it.
+  std::vector<std::optional<std::uint32_t>> materials;
+  std::vector<Light> lights; // the file's lights, appended to Scene::lights when lightsImported
+};
+
 struct Scene {
   std::filesystem::path source; // the file it was loaded from (empty when built in code)
   Camera camera;
@@ -214,8 +254,9 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<Material> materials;
   std::vector<Object> objects;
-  std::vector<TextureImage> images; // decoded, referred to by TextureRef::image
-  std::vector<Mesh> meshes;         // triangle meshes from files (MeshType::Triangles)
+  std::vector<TextureImage> images;   // decoded, referred to by TextureRef::image
+  std::vector<Mesh> meshes;           // triangle meshes from files (MeshType::Triangles)
+  std::vector<ModelPlacement> models; // glTF files placed, referred to by Object::model
 };
 
 // The method an object is drawn with: a command-line override, else the object's own, else the

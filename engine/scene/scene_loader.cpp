@@ -19,6 +19,7 @@
 #include "core/log.h"
 #include "scene/gltf_import.h"
 #include "scene/gltf_scene.h"
+#include "shading/shadow_views.h"
 #include "texture/procedural.h"
 #include "texture/texture_image.h"
 
@@ -321,10 +322,10 @@ glm::vec3 readColor(const Node &n) {
 
 // Normalised in double precision; a zero vector has no direction.
 glm::vec3 readDirection(const Node &n) {
-  const glm::dvec3 d(readVec3(n));
-  const double length = glm::length(d);
+  const glm::vec3 d = readVec3(n);
+  const double length = glm::length(glm::dvec3(d));
   if (!(length > 0.0) || !std::isfinite(length)) fail(n.path, "must not be zero-length");
-  return glm::vec3(d / length);
+  return normalizedDirection(d);
 }
 
 // ---- sections ----------------------------------------------------------------------------------
@@ -352,18 +353,20 @@ constexpr std::string_view kBrickFields[] = {"rows", "columns", "colors", "morta
 constexpr std::string_view kUvGridFields[] = {"cells", "resolution"};
 constexpr std::string_view kMappingFields[] = {"proxy",  "method", "center", "axis",
                                                "radius", "height", "size",   "per_fragment"};
-constexpr std::string_view kGltfMeshFields[] = {"type", "path"};
+constexpr std::string_view kGltfMeshFields[] = {"type", "path", "lights"};
 constexpr std::string_view kObjectFields[] = {"name",     "mesh",  "material", "position",
                                               "rotation", "scale", "shading"};
 // Lights: `ambient` (Ia) applies to every type; the spot light has every other field.
 constexpr std::string_view kAmbientLightFields[] = {"name", "type", "ambient"};
-constexpr std::string_view kDirectionalLightFields[] = {"name",    "type",     "ambient",
-                                                        "diffuse", "specular", "direction"};
-constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambient",    "diffuse",
-                                                  "specular", "position", "attenuation"};
-constexpr std::string_view kSpotLightFields[] = {"name",     "type",     "ambient",   "diffuse",
-                                                 "specular", "position", "direction", "attenuation",
-                                                 "cutoff",   "exponent"};
+constexpr std::string_view kDirectionalLightFields[] = {
+    "name", "type", "ambient", "diffuse", "specular", "direction", "shadows"};
+constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambient",
+                                                  "diffuse",  "specular", "position",
+                                                  "attenuation", "shadows"};
+constexpr std::string_view kSpotLightFields[] = {
+    "name",      "type",        "ambient", "diffuse",  "specular", "position",
+    "direction", "attenuation", "cutoff",  "exponent", "shadows"};
+constexpr std::string_view kShadowFields[] = {"resolution", "bias", "slope_bias", "pcf"};
 // Meshes: each type reads its own subset of these.
 constexpr std::string_view kMeshFields[] = {"type", "radius",   "tube",  "height",
                                             "size", "segments", "rings", "subdivisions"};
@@ -452,6 +455,28 @@ std::string withArticle(std::string_view noun) {
   return fmt::format("{} {}", vowel ? "an" : "a", noun);
 }
 
+// "shadows": true, false, or an object of settings (which turns them on).
+LightShadows readShadows(const Node &n) {
+  LightShadows s;
+  if ((*n).is_boolean()) {
+    s.enabled = readBool(n);
+    return s;
+  }
+  if (!(*n).is_object())
+    fail(n.path, "must be true, false or an object {resolution, bias, slope_bias, pcf}, got " +
+                     describe(*n));
+  checkFields(n, kShadowFields);
+  s.enabled = true;
+  if (auto f = member(n, "resolution")) s.resolution = readIntegerIn(*f, 16, 8192);
+  if (auto f = member(n, "bias")) s.bias = readFloatAtLeast(*f, 0.0);
+  if (auto f = member(n, "slope_bias")) s.slopeBias = readFloatAtLeast(*f, 0.0);
+  if (auto f = member(n, "pcf")) {
+    s.pcf = readIntegerIn(*f, 1, 7);
+    if (s.pcf % 2 == 0) fail(f->path, fmt::format("must be odd (1, 3, 5 or 7), got {}", s.pcf));
+  }
+  return s;
+}
+
 Light readLight(const Node &n) {
   expectObject(n);
   const std::optional<Node> typeNode = member(n, "type");
@@ -482,6 +507,7 @@ Light readLight(const Node &n) {
     light.cutoffDegrees = float(cutoff);
   }
   if (auto f = member(n, "exponent")) light.exponent = readFloatAtLeast(*f, 0.0);
+  if (auto f = member(n, "shadows")) light.shadows = readShadows(*f);
   return light;
 }
 
@@ -491,7 +517,18 @@ std::vector<Light> readLights(const Node &n) {
     fail(n.path, fmt::format("{} lights; at most {} are supported (gpu::kMaxLights)", n->size(),
                              gpu::kMaxLights));
   std::vector<Light> lights;
-  for (std::size_t i = 0; i < n->size(); ++i) lights.push_back(readLight(element(n, i)));
+  std::uint32_t views = 0;
+  for (std::size_t i = 0; i < n->size(); ++i) {
+    lights.push_back(readLight(element(n, i)));
+    const Light &l = lights.back();
+    if (!l.shadows.enabled) continue;
+    views += cubeShadows(l) ? gpu::kCubeShadowViews : 1u;
+    if (views > gpu::kMaxShadowViews)
+      fail(keyPath(element(n, i).path, "shadows"),
+           fmt::format("too many shadow maps: {} views (a directional or spot light takes 1, a "
+                       "point light or a spot wider than {}° takes 6); at most {}",
+                       views, kMaxSpotShadowCutoff, gpu::kMaxShadowViews));
+  }
   return lights;
 }
 
@@ -595,6 +632,9 @@ TextureRef readTexture(const Node &n, Loading &in) {
     image = std::move(*loaded);
   } else {
     image = readProcedural(src, source);
+    Json fields = Json::object();
+    fields[source] = *src;
+    image.source = fields.dump();
   }
   t.image = std::uint32_t(in.scene->images.size());
   in.scene->images.push_back(std::move(image));
@@ -854,14 +894,14 @@ void readGltfObject(const Node &n, const Node &mesh, Loading &in, MaterialIndex 
   if (!model) fail(pathNode->path, model.error().message);
   for (const std::string &w : model->warnings) log::warn("{}: {}", (in.dir / file).string(), w);
   Scene &scene = *in.scene;
-  std::string name;
-  if (auto f = member(n, "name")) name = readString(*f);
-  std::optional<std::uint32_t> material;
-  if (member(n, "material")) material = readObjectMaterial(n, scene.materials, index, in);
-  std::optional<ShadingMethod> shading;
-  if (auto f = member(n, "shading")) shading = readEnum(*f, kShadingMethods, "shading method");
+  ModelPlacement placement{.file = in.dir / file};
+  if (auto f = member(mesh, "lights")) placement.lightsImported = readBool(*f);
+  if (auto f = member(n, "name")) placement.name = readString(*f);
+  if (member(n, "material")) placement.material = readObjectMaterial(n, scene.materials, index, in);
+  if (auto f = member(n, "shading"))
+    placement.shading = readEnum(*f, kShadingMethods, "shading method");
   const Transform transform = readTransform(n);
-  appendModel(scene, std::move(model->scene), transform, name, material, shading,
+  appendModel(scene, std::move(model->scene), std::move(placement), transform,
               [&](const std::string &materialName) -> std::optional<std::uint32_t> {
                 auto it = index.find(materialName);
                 if (it == index.end()) return std::nullopt;
@@ -1006,6 +1046,11 @@ Result<Scene> parseScene(std::string_view text, const std::filesystem::path &sou
   } catch (const std::exception &e) {
     return makeError(source, "", e.what());
   }
+}
+
+glm::vec3 normalizedDirection(glm::vec3 v) {
+  const glm::dvec3 d(v);
+  return glm::vec3(d / glm::length(d));
 }
 
 Result<Scene> loadSceneFile(const std::filesystem::path &path) {

@@ -23,6 +23,10 @@ inline constexpr double kMaxScaleMagnitude = 1e6;  // matrix (an inverse) finite
 
 Result<Scene> loadSceneFile(const std::filesystem::path &path);
 
+// How the loader normalises a direction it reads (a light's, a mapping's axis): in double
+// precision, rounded to float. `v` must not be zero-length.
+glm::vec3 normalizedDirection(glm::vec3 v);
+
 // Parses scene text; `source` names it in messages (and becomes Scene::source).
 Result<Scene> parseScene(std::string_view text, const std::filesystem::path &source);
 

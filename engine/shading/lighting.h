@@ -4,6 +4,7 @@
 // sl::shadingd::shadeLights (double, for the exact reference). Also the shared object-to-world
 // helpers of shaders/include/shadelab/surface.h.
 #include <cmath>
+#include <cstdint>
 
 #include <glm/glm.hpp>
 
@@ -11,13 +12,25 @@
 #include "texture/texture_sampler.h"
 
 namespace sl {
-// What the model reads besides its arguments: the frame block, and the image of an image
-// environment (the GPU's environment sampler). Made from a GpuFrame alone where there is no image.
+// What stands in for the GPU's shadow maps on the CPU: the fraction of light `index` (its place
+// in the GpuFrame light array) that reaches p, unit normal n, from unit direction l at distance d
+// (0: a directional light). The exact reference answers with shadow rays (exact_reference.h).
+struct ShadowOracle {
+  virtual ~ShadowOracle() = default;
+  virtual double visibility(std::uint32_t index, glm::dvec3 p, glm::dvec3 n, glm::dvec3 l,
+                            double d) const = 0;
+};
+
+// What the model reads besides its arguments: the frame block, the image of an image
+// environment (the GPU's environment sampler) and the shadow test. Made from a GpuFrame alone
+// where there is no image and no shadow (every light then reaches every point it faces).
 template <class Frame> struct ShadingFrameOf {
   const Frame &gpu;
   const CpuTexture *environmentImage = nullptr;
-  ShadingFrameOf(const Frame &f, const CpuTexture *image = nullptr)
-      : gpu(f), environmentImage(image) {}
+  const ShadowOracle *shadow = nullptr;
+  ShadingFrameOf(const Frame &f, const CpuTexture *image = nullptr,
+                 const ShadowOracle *shadows = nullptr)
+      : gpu(f), environmentImage(image), shadow(shadows) {}
 };
 // The GPU's environment sampler (gpu_scene.cpp): base level, bilinear, repeat in u, clamp in v.
 inline glm::dvec3 sampleEnvironmentImage(const CpuTexture *image, glm::dvec2 uv) {
@@ -39,6 +52,10 @@ inline glm::dvec3 sampleEnvironmentImage(const CpuTexture *image, glm::dvec2 uv)
 #define SL_SPECULAR_MODEL(m) uint(m.diffuse.w)
 #define SL_NAIVE 0u // the CPU reference is always the guarded model
 #define SL_LIGHTS_ARGS , frame
+#define SL_SHADOW(i, p, n, l, ndotl, d)                                                            \
+  (frame.shadow                                                                                    \
+       ? real(frame.shadow->visibility(i, glm::dvec3(p), glm::dvec3(n), glm::dvec3(l), double(d))) \
+       : real(1))
 #define SL_ENVIRONMENT frame.gpu.environment
 #define SL_ENVIRONMENT_IMAGE(uv)                                                                   \
   vec3(sampleEnvironmentImage(frame.environmentImage, glm::dvec2(uv)))
@@ -84,6 +101,7 @@ inline real atan(real y, real x) { return std::atan2(y, x); }
 #undef SL_SPECULAR_MODEL
 #undef SL_NAIVE
 #undef SL_LIGHTS_ARGS
+#undef SL_SHADOW
 #undef SL_ENVIRONMENT
 #undef SL_ENVIRONMENT_ON
 #undef SL_ENVIRONMENT_IMAGE

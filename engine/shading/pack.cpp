@@ -1,5 +1,7 @@
 #include "shading/pack.h"
 
+#include "shading/shadow_views.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -74,12 +76,25 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   f.environment.horizon = glm::vec4(env.horizon, env.enabled ? 1.0f : 0.0f);
   f.environment.ground = glm::vec4(env.ground, image ? env.intensity : 0.0f);
   f.invViewProj = glm::inverse(viewProj);
+  const ShadowLayout shadows = shadowLayout(scene);
   std::uint32_t next = 0;
+  for (std::uint32_t index : packedLightOrder(scene)) {
+    if (next >= gpu::kMaxLights) break;
+    f.lights[next] = packLight(scene.lights[index]);
+    f.lights[next].position.w = float(shadows.firstView[next] + 1);
+    ++next;
+  }
+  return f;
+}
+
+std::vector<std::uint32_t> packedLightOrder(const Scene &scene) {
+  std::vector<std::uint32_t> order;
+  order.reserve(scene.lights.size());
   for (LightType type :
        {LightType::Ambient, LightType::Directional, LightType::Point, LightType::Spot})
-    for (const Light &l : scene.lights)
-      if (l.type == type && next < gpu::kMaxLights) f.lights[next++] = packLight(l);
-  return f;
+    for (std::uint32_t i = 0; i < scene.lights.size(); ++i)
+      if (scene.lights[i].type == type) order.push_back(i);
+  return order;
 }
 
 namespace {

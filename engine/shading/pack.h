@@ -2,6 +2,7 @@
 // Scene model -> GPU layouts (shared_types.h). The renderer uploads what these return and the CPU
 // reference evaluates the very same structs, so both see identical light and material values.
 #include <array>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -29,7 +30,12 @@ gpu::GpuMaterial packMaterial(const Material &material);
 // arrows point at the green markers, not at the red ones drawn for the opposite rotation).
 std::array<glm::vec4, 2> packUvTransform(const TextureRef &texture);
 
-// The frame block: camera, eye and every light, sorted by type (stable within a type).
+// The scene's light indices in the GPU's order: sorted by type (ambient, directional, point,
+// spot), stable within a type.
+std::vector<std::uint32_t> packedLightOrder(const Scene &scene);
+
+// The frame block: camera, eye and every light, sorted by type (stable within a type). Lights
+// that cast shadows get their first shadow view (shadow_views.h) in position.w.
 // The scene must have at most gpu::kMaxLights lights (the loader enforces it).
 gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj);
 

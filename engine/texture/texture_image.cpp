@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
 
 namespace sl {
 
@@ -121,7 +122,15 @@ Result<TextureImage> loadTextureImage(const std::filesystem::path &path, bool co
   if (!in) return Error{name + ": cannot open: " + oneLine(OIIO::geterror())};
   Result<TextureImage> image = readImage(*in, name, colour);
   in->close();
+  if (image) image->source = imageFileSource(path, colour);
   return image;
+}
+
+std::string imageFileSource(const std::filesystem::path &path, bool colour) {
+  nlohmann::ordered_json fields = nlohmann::ordered_json::object();
+  fields["image"] = path.string();
+  fields["colorspace"] = colour ? "srgb" : "linear";
+  return fields.dump();
 }
 
 Result<TextureImage> decodeTextureImage(const void *data, std::size_t size, const std::string &name,

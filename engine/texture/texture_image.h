@@ -21,7 +21,12 @@ inline constexpr std::uint64_t kMaxTextureTexels = std::uint64_t(8192) * 8192;
 
 // colour = true: the pixels are sRGB-encoded colour (base colour textures); false: linear data.
 // Errors are one line naming the file: "textures/a.png: cannot open: No such file or directory".
+// The image's `source` names the file (imageFileSource).
 Result<TextureImage> loadTextureImage(const std::filesystem::path &path, bool colour);
+
+// TextureImage::source for pixels decoded from the file `path`:
+// {"image": "PATH", "colorspace": "srgb"} ("linear" when not colour).
+std::string imageFileSource(const std::filesystem::path &path, bool colour);
 
 // The same from encoded bytes held in memory (a glTF data URI or GLB buffer view). `name` names
 // the source in messages; `mimeType` ("image/png", "image/jpeg", …) picks the decoder, and when it

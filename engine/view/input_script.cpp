@@ -66,9 +66,17 @@ Result<std::vector<ScriptEvent>> parseInputScript(std::string_view text,
     } else if (op == "screenshot") {
       e.op = ScriptOp::Screenshot;
       if (!(line >> e.name)) return bad("screenshot: expected a file name");
+    } else if (op == "wait-reload") {
+      e.op = ScriptOp::WaitReload;
+      float seconds = 10.0f;
+      if (!(line >> std::ws).eof() && !(line >> seconds))
+        return bad("wait-reload: expected SECONDS");
+      if (!(seconds > 0.0f && seconds <= 600.0f))
+        return bad("wait-reload: SECONDS must be in (0, 600]");
+      e.values[0] = seconds;
     } else {
       return bad(fmt::format("unknown event '{}' (frames, key, hold, drag, scroll, resize, "
-                             "screenshot)",
+                             "screenshot, wait-reload)",
                              op));
     }
     std::string extra;

@@ -9,6 +9,9 @@
 //   scroll DY                 mouse wheel, DY steps (positive: up, towards the target)
 //   resize W H                resize the window (the render follows the framebuffer)
 //   screenshot FILE           write the offscreen image (as `P`) to FILE
+//   wait-reload [SECONDS]     wait (default 10 s) until the shader watcher has handled a change
+//                             since the previous wait-reload (or the start): a reload or a
+//                             failed compile; fails on timeout or when hot reload is off
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -19,12 +22,12 @@
 
 namespace sl {
 
-enum class ScriptOp { Frames, Key, Hold, Drag, Scroll, Resize, Screenshot };
+enum class ScriptOp { Frames, Key, Hold, Drag, Scroll, Resize, Screenshot, WaitReload };
 
 struct ScriptEvent {
   ScriptOp op;
   std::string name; // key name, drag button ("left", "right", "middle"), screenshot path
-  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h
+  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h; wait: s
   std::uint32_t count = 1;        // frames, hold frames, drag steps
   std::uint32_t line = 0;         // 1-based, for messages
 };

@@ -10,6 +10,7 @@
 
 #include "gpu/commands.h"
 #include "gpu/vk_check.h"
+#include "scene/scene_loader.h"
 
 namespace sl {
 
@@ -31,7 +32,8 @@ void lightControls(Light &l, char &on) {
   if (l.type == LightType::Directional || l.type == LightType::Spot) {
     glm::vec3 d = l.direction;
     if (ImGui::DragFloat3("direction", glm::value_ptr(d), 0.01f) && glm::length(d) > 1e-4f)
-      l.direction = glm::normalize(d); // the model expects a unit vector
+      l.direction = normalizedDirection(d); // unit, as the loader makes it (a saved scene
+                                            // then loads back to the same vector)
   }
   if (l.type == LightType::Point || l.type == LightType::Spot) {
     glm::vec3 a = l.attenuation;
@@ -136,6 +138,11 @@ void buildPanel(PanelState &s, bool visible) {
     for (float v : s.gpuHistoryMs) maxMs = std::max(maxMs, v);
     ImGui::PlotLines("GPU ms", s.gpuHistoryMs.data(), int(kFrameHistory), int(s.historyNext),
                      nullptr, 0.0f, maxMs * 1.1f, ImVec2(0, 50));
+    if (!s.shaderStatus.empty()) {
+      if (s.shaderError) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.35f, 1.0f));
+      ImGui::TextWrapped("%s", s.shaderStatus.c_str());
+      if (s.shaderError) ImGui::PopStyleColor();
+    }
     int method = s.shading->has_value() ? int(**s.shading) + 1 : 0;
     ImGui::Text("shading (keys 1/2/3)");
     ImGui::RadioButton("scene's", &method, 0);

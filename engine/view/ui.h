@@ -34,6 +34,9 @@ struct PanelState {
   VkExtent2D extent{};
   std::string device;
   std::string status; // last message (screenshot written, error)
+  // Shader hot reload: "shaders: watching DIR", the last reload, or its compile errors (red).
+  std::string shaderStatus;
+  bool shaderError = false;
   // Set when a texture's wrap or filter was edited: samplers (and, for trilinear, the mip chain)
   // change, so the viewer rebuilds the scene's textures; still no pipeline changes.
   bool texturesEdited = false;

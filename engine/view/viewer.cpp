@@ -15,7 +15,9 @@
 #include "render/gpu_scene.h"
 #include "render/render_frame.h"
 #include "render/renderer.h"
+#include "scene/scene_writer.h"
 #include "view/camera_control.h"
+#include "view/shader_reload.h"
 #include "view/swapchain.h"
 #include "view/ui.h"
 #include "view/window.h"
@@ -63,7 +65,12 @@ struct Viewer {
   std::vector<fs::path> pendingScreenshots;
   std::uint32_t screenshotCounter = 0;
   std::vector<double> gpuTimes, cpuTimes;
-  std::optional<Error> failure; // a screenshot that could not be written
+  std::optional<Error> failure;           // a screenshot that could not be written, a script wait
+  std::optional<ShaderWatch> shaderWatch; // hot reload on
+  std::uint32_t reloadAttemptsSeen = 0;   // by the script's wait-reload
+  // After a reload: Renderer::creations' size then, to add the first frame's pipeline creation
+  // times to the panel's line.
+  std::optional<std::size_t> creationsAtReload;
   std::chrono::steady_clock::time_point lastFrame = std::chrono::steady_clock::now();
 
   ~Viewer() {
@@ -73,6 +80,7 @@ struct Viewer {
     if (presentFence) vkDestroyFence(context.device, presentFence, nullptr);
     if (pool) vkDestroyCommandPool(context.device, pool, nullptr);
     if (swapchain.swapchain) destroySwapchain(context, swapchain);
+    if (shaderWatch) destroyShaderWatch(*shaderWatch);
     if (renderer.context) {
       destroyOffscreenTarget(context, target);
       destroyGpuScene(renderer, gpuScene);
@@ -98,6 +106,21 @@ void patchMaterials(Viewer &v) {
     d.material = packMaterial(v.scene.materials[v.scene.objects[d.objectIndex].material]);
 }
 
+// Ctrl+S: the scene as drawn (lights switched off left out; the shading keys are a view, like
+// --shading, and are not saved) to a new file beside the original (scene_writer.h). The path
+// written, or the one-line error, goes to the panel and stderr whatever the log level.
+void saveEdited(Viewer &v) {
+  Result<fs::path> saved = saveEditedScene(frameScene(v));
+  if (!saved) {
+    v.panel.status = saved.error().message;
+    log::write(log::Level::Error, "viewer: " + saved.error().message);
+    if (v.scripted) v.failure = saved.error();
+    return;
+  }
+  v.panel.status = "saved " + saved->string();
+  log::write(log::Level::Info, "viewer: saved the scene to " + saved->string());
+}
+
 float aspect(const Viewer &v) {
   return float(v.target.extent.width) / float(std::max(v.target.extent.height, 1u));
 }
@@ -120,7 +143,7 @@ void handleKey(Viewer &v, std::string_view key) {
   } else if (key == "h")
     v.showUi = !v.showUi;
   else if (key == "ctrl+s")
-    v.panel.status = "Ctrl+S (save the edited scene) is not implemented yet";
+    saveEdited(v);
 }
 
 // button: 0 left (orbit), 1 right and 2 middle (pan).
@@ -189,6 +212,58 @@ void recreateSwapchain(Viewer &v, VkExtent2D extent) {
     v.target = createOffscreenTarget(v.context, v.swapchain.extent, ColorFormat::Srgb8, samples);
   }
   v.resized = false;
+}
+
+// Shader hot reload: recompiles what changed in the watched folder (every kShaderPollInterval,
+// or now when `force`) and reports it in the panel and on stderr. Between frames: a reload idles
+// the device and the next renderFrame recreates the pipelines it draws with.
+void pollShaders(Viewer &v, bool force) {
+  if (!v.shaderWatch) return;
+  const ReloadOutcome r = pollShaderWatch(*v.shaderWatch, v.renderer, force);
+  if (r.kind == ReloadOutcome::Kind::Reloaded) {
+    v.panel.shaderStatus = fmt::format("shaders: reloaded {} shader{} in {:.0f} ms", r.shaders,
+                                       r.shaders == 1 ? "" : "s", r.milliseconds);
+    v.panel.shaderError = false;
+    v.creationsAtReload = v.renderer.creations.size();
+    log::info("viewer: reloaded {} shader{} in {:.1f} ms (compile and swap)", r.shaders,
+              r.shaders == 1 ? "" : "s", r.milliseconds);
+  } else if (r.kind == ReloadOutcome::Kind::Failed) {
+    v.panel.shaderStatus = "shaders: compile failed, the previous shaders stay:\n" + r.errors;
+    v.panel.shaderError = true;
+    log::warn("viewer: shader reload failed, the previous shaders stay:\n{}", r.errors);
+  }
+}
+
+// The first frame after a reload recreated the pipelines it draws with: how long that took.
+void reportPipelineRecreation(Viewer &v) {
+  double ms = 0;
+  const std::size_t first = *v.creationsAtReload;
+  for (std::size_t i = first; i < v.renderer.creations.size(); ++i)
+    ms += v.renderer.creations[i].milliseconds;
+  const std::size_t n = v.renderer.creations.size() - first;
+  v.panel.shaderStatus += fmt::format(", {} pipeline{} in {:.0f} ms", n, n == 1 ? "" : "s", ms);
+  log::info("viewer: recreated {} pipeline{} in {:.1f} ms", n, n == 1 ? "" : "s", ms);
+  v.creationsAtReload.reset();
+}
+
+// The script's wait-reload: until the watcher has tried a compile since the last wait (or the
+// start), looking at the files every 50 ms without drawing.
+Result<void> waitForReload(Viewer &v, const ScriptEvent &e) {
+  auto failed = [&](const std::string &why) {
+    return Error{fmt::format("--script line {}: wait-reload: {}", e.line, why)};
+  };
+  if (!v.shaderWatch) return failed("shader hot reload is off");
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(e.values[0]);
+  while (v.shaderWatch->attempts == v.reloadAttemptsSeen) {
+    if (std::chrono::steady_clock::now() > deadline)
+      return failed(fmt::format("no shader change within {} s", e.values[0]));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    glfwPollEvents();
+    pollShaders(v, true);
+  }
+  v.reloadAttemptsSeen = v.shaderWatch->attempts;
+  return {};
 }
 
 // The offscreen image of the scene as it is now (8-bit formats: the viewer's own sRGB target;
@@ -271,6 +346,7 @@ bool drawFrame(Viewer &v) {
         [&](const char *k) { return glfwGetKey(w, GLFW_KEY_A + (k[0] - 'a')) == GLFW_PRESS; });
   }
 
+  pollShaders(v, false);
   v.panel.extent = v.target.extent;
   buildPanel(v.panel, v.showUi);
   if (v.panel.texturesEdited) {
@@ -284,6 +360,7 @@ bool drawFrame(Viewer &v) {
   const FrameTiming timing = renderFrame(v.renderer, v.gpuScene, scene, v.target,
                                          {.shading = v.shading, .readback = false});
   v.targetInTransferSrc = false;
+  if (v.creationsAtReload) reportPipelineRecreation(v);
   for (const fs::path &path : v.pendingScreenshots) {
     if (Result<void> ok = writeScreenshot(v, scene, path); !ok) {
       v.panel.status = ok.error().message;
@@ -389,6 +466,12 @@ bool replay(Viewer &v, const ScriptEvent &e) {
   case ScriptOp::Screenshot:
     v.pendingScreenshots.push_back(e.name);
     return frames(1);
+  case ScriptOp::WaitReload:
+    if (Result<void> ok = waitForReload(v, e); !ok) {
+      v.failure = ok.error();
+      return false;
+    }
+    return frames(1);
   }
   return true;
 }
@@ -457,6 +540,13 @@ Result<ViewerSummary> runViewer(const ViewerOptions &o) {
   v.panel.shading = &v.shading;
   v.panel.triangles = v.gpuScene.triangleCount;
   v.panel.device = v.context.chosen.name;
+  v.panel.shaderStatus = o.shaderSourceNote;
+  if (!o.shaderSource.empty()) {
+    Result<ShaderWatch> watch = createShaderWatch(o.shaderSource, v.renderer);
+    if (!watch) return watch.error();
+    v.shaderWatch = std::move(*watch);
+    v.panel.shaderStatus = "shaders: watching " + v.shaderWatch->sourceDir.string();
+  }
 
   bool open = true;
   if (v.scripted) {

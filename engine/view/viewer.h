@@ -26,6 +26,10 @@ struct ViewerOptions {
   std::vector<ScriptEvent> script;  // replayed first, one frame per event step
   std::string device;               // selector, as --device
   bool validation = false;
+  // Shader hot reload (view/shader_reload.h): the shader source folder to watch, or empty for
+  // none, and then the panel's line saying why.
+  std::filesystem::path shaderSource;
+  std::string shaderSourceNote;
 };
 
 struct ViewerSummary {

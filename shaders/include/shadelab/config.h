@@ -27,6 +27,14 @@ const int kBindingFaceColors = 3;  // storage vec4[]: flat shading's colour per 
 const int kBindingVertices = 4;    // storage float[]: the vertex buffer, pulled by flat shading
 const int kBindingIndices = 5;     // storage uint[]: the index buffer, pulled by flat shading
 const int kBindingEnvironment = 6; // sampler2D: an image environment (equirectangular)
+const int kBindingShadows = 7;     // uniform GpuShadowView[kMaxShadowViews]: shadow-map views
+const int kBindingShadowMaps = 8;  // sampler2DArrayShadow: one layer per shadow view
+
+// Shadow maps (shadow.glsl, engine/render/shadow_views.h). Every view is one layer of one depth
+// array image: a directional light or a spot light of cutoff ≤ kMaxSpotShadowCutoff takes one
+// view, a point light (or a wider spot) six, the faces of a cube (+x, −x, +y, −y, +z, −z).
+const uint kMaxShadowViews = 24u;
+const uint kCubeShadowViews = 6u;
 
 // Descriptor set 1: the draw's material texture (a 1×1 white texture for untextured draws, so
 // that every pipeline sees the same layout).
@@ -51,6 +59,7 @@ const int kSpecEnvironment = 6;   // 1: the material reflects or refracts a pres
 const int kSpecNaive = 5;   // kNaive* bits: deliberately unguarded variants (negative controls)
 const int kSpecTexture = 7; // kTexture*: how the material is textured
 const int kSpecProxy = 8;   // kTextureProxy only: the proxy surface (kProxy* in mapping.h)
+const int kSpecShadows = 9; // 1: some light casts shadows (shadow.glsl is compiled in)
 
 // Negative controls for the hard-case checker (docs/robustness.md): pipelines built with these
 // bits drop one guard each, so the tests can prove the checker catches the failure it guards

@@ -22,6 +22,8 @@ layout(constant_id = kSpecEnvironment) const uint environmentOn = 0u;
 // How the material is textured (kTexture*), and for per-fragment mapping, onto which proxy.
 layout(constant_id = kSpecTexture) const uint textureMode = kTextureNone;
 layout(constant_id = kSpecProxy) const uint proxyKind = 0u;
+// 1 when some light casts shadows: the shadow-map test is compiled in (shadow.glsl).
+layout(constant_id = kSpecShadows) const uint shadowsOn = 0u;
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
 // An image environment's equirectangular image (environment.h); a 1×1 texture otherwise.
@@ -43,6 +45,8 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 #define SL_SPECULAR_MODEL(m) specularModel
 #define SL_NAIVE naiveFlags
 #define SL_LIGHTS_ARGS
+#define SL_SHADOW(i, p, n, l, ndotl, d) (shadowsOn != 0u ? shadowVisibility(i, p, n, ndotl) : 1.0)
+#include "shadelab/shadow.glsl"
 #define SL_ENVIRONMENT frame.environment
 #define SL_ENVIRONMENT_ON(m) (environmentOn != 0u)
 #define SL_ENVIRONMENT_IMAGE(uv) textureLod(environmentMap, uv, 0.0).rgb

@@ -7,7 +7,7 @@
 // All positions and directions are in world space unless stated.
 
 struct GpuLight {
-  vec4 position; // xyz: position (point, spot); w: unused
+  vec4 position; // xyz: position (point, spot); w: 1 + its first shadow view (0: no shadows)
   vec4
       direction; // xyz: unit direction the light travels (directional, spot); w: cos(cutoff) (spot)
   vec4 ambient;  // rgb: Ia; w: spot exponent e (cos^e falloff inside the cone; 0 = none)
@@ -58,6 +58,20 @@ struct GpuDrawConstants {
 struct GpuFace {
   vec4 center; // xyz: the centroid ("centroid" is a GLSL keyword); w: the mean of the corners' u
   vec4 normal; // xyz: unit face normal (winding-oriented); w: the mean of the corners' v
+};
+
+// One shadow-map view: a layer of the shadow-map array, rendered from a light (shadow.glsl). The
+// map stores distance·axis.w from the light: along `axis` for an orthographic view (directional
+// lights), the Euclidean distance to `origin` for a perspective one (spot lights, cube faces), so
+// that a bias in scene units means the same everywhere in the map.
+struct GpuShadowView {
+  mat4 viewProj; // world -> the view's Vulkan clip space
+  vec4 origin;   // xyz: the light's position, or a point on the orthographic near plane;
+                 // w: 0 = orthographic, 1 = perspective, 2 = perspective, a cube face
+  vec4 axis;     // xyz: unit view direction; w: 1 / the depth range (distance -> stored depth)
+  vec4 params;   // x: one texel's size in scene units (orthographic), or per unit of view depth
+                 // (perspective); y: constant bias and z: slope-scaled bias, both in texels;
+                 // w: PCF radius r (a (2r+1)² kernel of bilinear tests)
 };
 
 struct GpuFrame {

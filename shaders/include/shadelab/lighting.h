@@ -28,9 +28,16 @@
 //   SL_SPECULAR_MODEL(m)  kSpecularPhong or kSpecularBlinn for material m (a specialization
 //                      constant in GLSL, so each pipeline holds one model's code)
 //   SL_NAIVE           kNaive* bits (config.h) of the negative-control variants; 0 in C++
+//   SL_SHADOW(i, p, n, l, ndotl, d)  the fraction of light i (array index) that reaches p, unit
+//                      normal n, from unit direction l at distance d (0: directional): the shadow
+//                      map test on the GPU (shadow.glsl), a shadow ray in the exact reference.
+//                      1 when not defined.
 #ifndef SL_FN
 #define SL_FN
 #define real float
+#endif
+#ifndef SL_SHADOW
+#define SL_SHADOW(i, p, n, l, ndotl, d) real(1)
 #endif
 
 // Distances below this (scene units) are treated as this: a light exactly on the surface stays
@@ -90,16 +97,19 @@ struct LightSums {
   vec3 specular;
 };
 
-// Adds one light arriving from unit direction l, `d` away (attenuated and cone-tested only when
-// `local`, resp. `spot`). Lights behind the surface (n·l ≤ 0) add nothing, so their attenuation
-// and specular terms are skipped: on lavapipe a branch that a whole SIMD group skips costs nothing,
-// and about half of a closed object faces away from each light.
-SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec3 l, vec3 o,
-                         real ndoto, real d, bool local, bool spot) {
+// Adds light `index` (its place in the light array) arriving at p from unit direction l, `d`
+// away (attenuated and cone-tested only when `local`, resp. `spot`). Lights behind the surface
+// (n·l ≤ 0) add nothing, so their attenuation, shadow and specular terms are skipped: on lavapipe a
+// branch that a whole SIMD group skips costs nothing, and about half of a closed object faces
+// away from each light.
+SL_FN LightSums addLight(LightSums s, GpuLight light, uint index, GpuMaterial m, vec3 p, vec3 n,
+                         vec3 l, vec3 o, real ndoto, real d, bool local,
+                         bool spot SL_LIGHTS_PARAMS) {
   real ndotl = dot(n, l);
   if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) { // the textbook form: specular even where n·l ≤ 0
     real f = local ? attenuationFactor(light, d) : real(1);
     if (spot) f *= spotFactor(light, l);
+    f *= SL_SHADOW(index, p, n, l, ndotl, d);
     s.diffuse += (f * max(ndotl, real(0))) * vec3(light.diffuse);
     s.specular += (f * specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto)) *
                   vec3(light.specular);
@@ -108,6 +118,7 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec
   if (ndotl > real(0)) {
     real f = local ? attenuationFactor(light, d) : real(1);
     if (spot) f *= spotFactor(light, l);
+    f *= SL_SHADOW(index, p, n, l, ndotl, d);
     real spec = specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto);
     s.diffuse += (f * ndotl) * vec3(light.diffuse);
     s.specular += (f * spec) * vec3(light.specular);
@@ -116,13 +127,14 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, GpuMaterial m, vec3 n, vec
 }
 
 // Point and spot lights share this: `spot` selects the cone test.
-SL_FN LightSums addLocalLight(LightSums s, GpuLight light, GpuMaterial m, vec3 p, vec3 n, vec3 o,
-                              real ndoto, bool spot) {
+SL_FN LightSums addLocalLight(LightSums s, GpuLight light, uint index, GpuMaterial m, vec3 p,
+                              vec3 n, vec3 o, real ndoto, bool spot SL_LIGHTS_PARAMS) {
   vec3 toLight = vec3(light.position) - p;
   real d2 = dot(toLight, toLight);
   if ((SL_NAIVE & kNaiveNoDistanceClamp) == 0u) d2 = max(d2, kMinLightDistance * kMinLightDistance);
   real invD = inversesqrt(d2);
-  return addLight(s, light, m, n, toLight * invD, o, ndoto, d2 * invD, true, spot);
+  return addLight(s, light, index, m, p, n, toLight * invD, o, ndoto, d2 * invD, true,
+                  spot SL_LIGHTS_ARGS);
 }
 
 // The whole model at surface point p (world space) with unit normal n, seen from `eye`, as the
@@ -142,14 +154,14 @@ SL_FN SurfaceTerms shadeLightTerms(GpuMaterial m, vec3 p, vec3 n, vec3 eye SL_LI
   s.specular = vec3(real(0));
   uint first = SL_NUM_AMBIENT;
   for (uint i = 0u; i < SL_NUM_DIRECTIONAL; ++i)
-    s = addLight(s, SL_LIGHT(first + i), m, n, -vec3(SL_LIGHT(first + i).direction), o, ndoto,
-                 real(0), false, false);
+    s = addLight(s, SL_LIGHT(first + i), first + i, m, p, n, -vec3(SL_LIGHT(first + i).direction),
+                 o, ndoto, real(0), false, false SL_LIGHTS_ARGS);
   first += SL_NUM_DIRECTIONAL;
   for (uint i = 0u; i < SL_NUM_POINT; ++i)
-    s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, false);
+    s = addLocalLight(s, SL_LIGHT(first + i), first + i, m, p, n, o, ndoto, false SL_LIGHTS_ARGS);
   first += SL_NUM_POINT;
   for (uint i = 0u; i < SL_NUM_SPOT; ++i)
-    s = addLocalLight(s, SL_LIGHT(first + i), m, p, n, o, ndoto, true);
+    s = addLocalLight(s, SL_LIGHT(first + i), first + i, m, p, n, o, ndoto, true SL_LIGHTS_ARGS);
   SurfaceTerms t;
   t.modulated = vec3(m.ambient) * SL_AMBIENT_SUM + vec3(m.diffuse) * s.diffuse;
   t.added = vec3(m.specular) * s.specular + vec3(m.emissive);

@@ -1,0 +1,65 @@
+#ifndef SHADELAB_SHADOW_GLSL
+#define SHADELAB_SHADOW_GLSL
+// Shadow-map lookups (GLSL only; the exact reference casts shadow rays instead). Included by
+// frame.glsl before the reflection model, which calls shadowVisibility through SL_SHADOW only in
+// pipelines specialised with shadowsOn = 1: a scene without shadows has none of this code.
+//
+// Each view's map stores distance·axis.w (gpu_types.h, GpuShadowView), written by shadow.frag.
+// A point is lit by a tap when its own distance, less the bias, is no farther than the stored
+// one. The bias is in texels at the receiver, so it scales with the map's resolution and
+// distance; the slope term grows with tan θ (θ between n and l) and with the kernel's reach,
+// because a tilted receiver's depth changes by tan θ per texel across the footprint
+// (docs/shadows.md: acne against peter-panning).
+
+layout(set = 0, binding = kBindingShadows, std140) uniform ShadowBlock {
+  GpuShadowView shadowViews[kMaxShadowViews];
+};
+layout(set = 0, binding = kBindingShadowMaps) uniform sampler2DArrayShadow shadowMaps;
+
+// The cube face (0..5: +x, −x, +y, −y, +z, −z) whose view holds direction v.
+uint cubeFace(vec3 v) {
+  vec3 a = abs(v);
+  if (a.x >= a.y && a.x >= a.z) return v.x > 0.0 ? 0u : 1u;
+  if (a.y >= a.z) return v.y > 0.0 ? 2u : 3u;
+  return v.z > 0.0 ? 4u : 5u;
+}
+
+float shadowVisibility(uint lightIndex, vec3 p, vec3 n, float ndotl) {
+  GpuLight light = frame.lights[lightIndex];
+  int first = int(light.position.w) - 1;
+  if (first < 0) return 1.0; // this light casts no shadows
+  uint viewIndex = uint(first);
+  GpuShadowView view = shadowViews[viewIndex];
+  // Point lights (and wide spots) have six views, origin.w = 2 on every face: pick p's face.
+  if (view.origin.w > 1.5) {
+    viewIndex += cubeFace(p - vec3(view.origin));
+    view = shadowViews[viewIndex];
+  }
+  vec3 rel = p - vec3(view.origin);
+  float along = dot(rel, vec3(view.axis));
+  bool perspective = view.origin.w > 0.5;
+  float distance = perspective ? length(rel) : along;
+  float texel = perspective ? view.params.x * max(along, 0.0) : view.params.x;
+  float radius = view.params.w;
+  // tan θ from cos θ = n·l, capped where grazing light makes it explode (the term is then dim).
+  float c = clamp(ndotl, 1e-3, 1.0);
+  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / c, 10.0);
+  float bias = texel * (view.params.y + view.params.z * tanTheta * (radius + 1.0));
+  vec4 clip = view.viewProj * vec4(p, 1.0);
+  if (!(clip.w > 0.0)) return 1.0; // behind a perspective view: outside its frustum, lit
+  vec2 uv = vec2(clip) / clip.w * 0.5 + 0.5;
+  float reference = clamp((distance - bias) * view.axis.w, 0.0, 1.0);
+  vec2 texelUv = 1.0 / vec2(textureSize(shadowMaps, 0).xy);
+  float sum = 0.0;
+  int r = int(radius);
+  // textureGrad with zero derivatives: the base level in every stage (the flat pass is a compute
+  // shader and Gouraud shades in the vertex shader, where texture() has no implicit level).
+  for (int y = -r; y <= r; ++y)
+    for (int x = -r; x <= r; ++x)
+      sum += textureGrad(shadowMaps, vec4(uv + vec2(x, y) * texelUv, float(viewIndex), reference),
+                         vec2(0.0), vec2(0.0));
+  float taps = float((2 * r + 1) * (2 * r + 1));
+  return sum / taps;
+}
+
+#endif

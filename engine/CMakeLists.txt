@@ -15,6 +15,7 @@ add_library(shadelab_scene STATIC
   shading/pack.cpp
   shading/shadow_views.cpp
   texture/texture_image.cpp
+  texture/cube_faces.cpp
   texture/procedural.cpp
   texture/texture_sampler.cpp)
 target_include_directories(shadelab_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -16,37 +16,15 @@
 namespace sl::test {
 namespace {
 
-// A 0.8 box standing on a 4×4 plane, seen from above and in front.
+// data/scenes/box_on_plane.json: a 0.8 box standing on a 4×4 plane, seen from above and in front,
+// with its ambient light only (each test adds the light it is about).
 Scene boxOnPlane(std::uint32_t size = 160) {
-  Scene s;
+  Result<Scene> loaded =
+      loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/box_on_plane.json");
+  EXPECT_TRUE(loaded.ok()) << loaded.error().message;
+  Scene s = std::move(*loaded);
   s.output.width = s.output.height = size;
-  s.output.background = {0.02f, 0.03f, 0.04f};
-  s.output.shading = ShadingMethod::Phong;
-  s.camera.position = {0.0f, 3.2f, 3.4f};
-  s.camera.target = {0.0f, 0.0f, 0.0f};
-  Material floor;
-  floor.ambient = glm::vec3(0.1f);
-  floor.diffuse = {0.7f, 0.7f, 0.65f};
-  floor.specular = glm::vec3(0.2f);
-  floor.shininess = 16.0f;
-  Material box = floor;
-  box.diffuse = {0.7f, 0.3f, 0.2f};
-  s.materials = {floor, box};
-  Object plane;
-  plane.mesh.type = MeshType::Plane;
-  plane.mesh.planeSize = {4.0f, 4.0f};
-  plane.material = 0;
-  Object cube;
-  cube.mesh.type = MeshType::Cube;
-  cube.mesh.size = 0.8f;
-  cube.transform.position = {0.0f, 0.4f, 0.0f};
-  cube.transform.rotationDegrees = {0.0f, 20.0f, 0.0f};
-  cube.material = 1;
-  s.objects = {plane, cube};
-  Light ambient;
-  ambient.type = LightType::Ambient;
-  ambient.ambient = glm::vec3(0.15f);
-  s.lights = {ambient};
+  s.lights.resize(1);
   return s;
 }
 

@@ -564,7 +564,7 @@ TEST(SceneLoaderEnvironment, BadValuesNameTheField) {
   const std::pair<const char *, const char *> cases[] = {
       {R"({ "environment": { "zenith": [0, 0, 1] } })", "environment.type: missing"},
       {R"({ "environment": { "type": "cubemap" } })",
-       "environment.type: must be \"sky\" or \"image\""},
+       "environment.type: must be \"sky\", \"image\" or \"cube\""},
       {R"({ "environment": { "type": "image" } })", "environment.image: missing"},
       {R"({ "environment": { "type": "image", "image": "none.hdr" } })",
        "environment.image: none.hdr: cannot open"},

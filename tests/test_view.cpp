@@ -305,6 +305,37 @@ TEST_F(View, Keys123SelectFlatGouraudPhongAndOrbitChangesTheView) {
   EXPECT_GT(maxDifference(dir / "k3.png", dir / "orbit.png"), 32) << "the orbit drag did nothing";
 }
 
+// Key 4: flat | Gouraud | Phong side by side, each third equal to `render --shading M` at a
+// third of the width; key 4 again returns to the single view.
+TEST_F(View, Key4SplitsIntoTheThreeMethodsSideBySide) {
+  const std::string s =
+      script("frames 2\nkey 4\nframes 2\nscreenshot " + (dir / "split.png").string() +
+             "\nkey 4\nframes 1\nscreenshot " + (dir / "single.png").string() + "\n");
+  ViewRun r = view("--script " + s);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("validation"), std::string::npos) << r.output;
+  Result<ImageF> split = readImage(dir / "split.png", true);
+  ASSERT_TRUE(split.ok()) << split.error().message;
+  ASSERT_EQ(split->width, 240u);
+  ASSERT_EQ(split->height, 100u);
+  size = "--size 80x100";
+  const char *methods[] = {"flat", "gouraud", "phong"};
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    Result<ImageF> expected = readImage(
+        render(std::string(methods[k]) + ".png", std::string("--shading ") + methods[k]), true);
+    ASSERT_TRUE(expected.ok());
+    float worst = 0;
+    for (std::uint32_t y = 0; y < 100; ++y)
+      for (std::uint32_t x = 0; x < 80; ++x) {
+        const glm::vec4 d = glm::abs(split->at(k * 80 + x, y) - expected->at(x, y));
+        worst = std::max({worst, d.r, d.g, d.b});
+      }
+    EXPECT_LE(int(std::lround(worst * 255.0f)), kToleranceSteps) << methods[k];
+  }
+  size = "--size 240x100";
+  EXPECT_LE(maxDifference(dir / "single.png", render("render.png", "")), kToleranceSteps);
+}
+
 TEST_F(View, ResizeKeepsRenderingAtTheNewSize) {
   const std::string s = script("frames 2\nresize 160 120\nframes 3\nscreenshot " +
                                (dir / "resized.png").string() + "\nresize 300 90\nframes 2\n");

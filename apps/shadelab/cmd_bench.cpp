@@ -14,6 +14,7 @@ struct BenchCliOptions {
   std::string out = "bench-out";
   bool quick = false;
   int frames = 20;
+  std::string section = "all";
   DeviceOptions device;
 };
 
@@ -23,13 +24,19 @@ int runBenchCommand(const BenchCliOptions &o) {
   options.outDir = o.out;
   options.quick = o.quick;
   options.frames = o.frames;
+  options.sweeps = o.section != "effects";
+  options.effects = o.section != "sweeps";
   options.device = o.device.device;
   options.validation = o.device.validation;
   Result<BenchReport> report = runBench(options);
   if (!report) return fail(report.error().message);
-  std::printf("bench: %zu configurations on %s in %.0f s; results in %s (report.md, results.json, "
-              "results.csv, plots)\n",
-              report->rows.size(), report->device.c_str(), report->seconds, o.out.c_str());
+  std::printf("bench: %zu configurations and %zu effect rows on %s in %.0f s; results in %s "
+              "(report.md, results.json, results.csv, effects_*.csv, plots)\n",
+              report->rows.size(),
+              report->effects.costs.size() + report->effects.unused.size() +
+                  report->effects.pipelines.size() + report->effects.shadowResolutions.size() +
+                  report->effects.msaa.size(),
+              report->device.c_str(), report->seconds, o.out.c_str());
   return 0;
 }
 
@@ -39,7 +46,7 @@ Command addBenchCommand(CLI::App &app) {
   auto o = std::make_shared<BenchCliOptions>();
   CLI::App *cmd = app.add_subcommand(
       "bench", "measure each pipeline's error against the exact reference and its GPU time, across "
-               "tessellation, resolution and light count");
+               "tessellation, resolution and light count, and what each effect costs");
   cmd->add_option(
       "scenes", o->scenes,
       "scene files (default: data/scenes/bench_sphere.json and data/scenes/default.json)");
@@ -47,9 +54,14 @@ Command addBenchCommand(CLI::App &app) {
                   "output folder (created): report.md, results.json, results.csv, *.png")
       ->capture_default_str();
   cmd->add_flag("--quick", o->quick,
-                "3 tessellations, 320x240, 1 and 8 lights, 5 frames: under a minute (CI)");
+                "3 tessellations, 320x240, 1 and 8 lights, 5 frames; a tiny effects section (CI)");
   cmd->add_option("--frames", o->frames, "timed frames per configuration, after warm-up")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--section", o->section,
+                  "sweeps (accuracy vs time), effects (shadows, environment, MSAA: their cost used "
+                  "and unused, pipeline creation, shadow-map resolution, MSAA error) or all")
+      ->check(CLI::IsMember({"all", "sweeps", "effects"}))
       ->capture_default_str();
   addDeviceOptions(*cmd, o->device);
   return [o] { return runBenchCommand(*o); };

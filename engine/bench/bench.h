@@ -12,6 +12,12 @@
 // the error against the exact reference (engine/reference/exact_reference.h, 1 sample per pixel):
 // shading error where both cover the pixel, silhouette error as the count of pixels whose coverage
 // differs.
+//
+// The effects section (docs/benchmarks.md, "Effects on demand") measures, in the same run, what
+// shadows, the environment and MSAA cost when a scene uses them, what their code costs a scene
+// that does not (on-demand variants against FrameOptions::compileAllEffects), pipeline creation
+// with a cold and a warm cache, shadow-map resolution against the exact reference's shadow rays,
+// and MSAA's edge error against a supersampled exact reference.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -30,6 +36,8 @@ struct BenchOptions {
   bool quick = false; // fewer levels, one small resolution, 5 frames: under a minute (CI)
   int frames = 20;    // timed frames per configuration (after `warmup`)
   int warmup = 3;
+  bool sweeps = true;  // the tessellation / resolution / lights sweeps
+  bool effects = true; // the effects section (its scene: data/scenes/default.json)
   std::string device;
   bool validation = false;
 };
@@ -49,15 +57,82 @@ struct BenchRow {
   double referenceSeconds = 0;
 };
 
+// GPU times below are medians over frames interleaved round-robin across the configurations
+// compared, so that the machine's drift hits each alike; ratios are within one run.
+
+// What an effect costs a scene that uses it: the effects scene with the effect turned on.
+struct EffectCostRow {
+  std::string effect; // "baseline", "shadows", "environment", "msaa4"
+  std::string what;   // what was turned on, for the report
+  std::uint32_t width, height, samples;
+  double gpuMedianMs, gpuP10Ms, gpuP90Ms;
+  double ratio; // gpuMedianMs / baseline's gpuMedianMs
+};
+
+// What the code of unused effects costs: the same scene (no shadows, no environment) drawn by
+// the on-demand variants and by pipelines with every effect compiled in and disabled at run time.
+struct UnusedEffectRow {
+  std::string scene;   // "default" (as authored) or "default, all Phong"
+  double onDemandMs;   // median GPU ms, on-demand variants
+  double compiledInMs; // median GPU ms, FrameOptions::compileAllEffects
+  double ratio;        // onDemandMs / compiledInMs: <= 1 is "no worse"
+};
+
+// Pipeline creation for one effects scene, in a context of its own whose caches start empty.
+struct PipelineCreationRow {
+  std::string scene;                // an EffectCostRow::effect, or "compile-all"
+  std::string cache;                // "cold", "warm" or "warm-mesa-only" (no pipeline cache at all)
+  std::uint32_t pipelines = 0;      // created for the scene's first frame
+  std::uint32_t cacheHits = 0;      // reported by the driver (creation feedback)
+  double totalMs = 0, maxMs = 0;    // vkCreate*Pipelines, from creation feedback
+  double firstFrameMs = 0;          // wall time of the first frame: the creations and lavapipe's
+                                    // compilation of shader variants at their first draw
+  std::uint64_t cacheFileBytes = 0; // the pipeline cache file after the renderer saved it
+};
+
+// Shadow-map resolution against the exact reference's shadow rays (box on a plane, one shadowed
+// directional light): resolution 0 is the same scene with shadows off.
+struct ShadowResolutionRow {
+  std::uint32_t resolution;
+  std::uint32_t width, height;
+  double rmse, maxAbs, p99; // against the reference with shadows, where both cover
+  double gpuMedianMs;       // the whole frame
+  double shadowPassMs;      // gpuMedianMs minus the frame without shadows: the shadow pass and the
+                            // shadow lookups
+  double ratio;             // gpuMedianMs / the frame without shadows
+};
+
+// MSAA against a 4×4-supersampled exact reference (a sphere in front of the background).
+struct MsaaErrorRow {
+  std::uint32_t samples;
+  std::uint32_t width, height;
+  double coverageError; // Σ |coverage − reference coverage| over pixels, in pixels
+  double rmse;          // RGB over every pixel (edges blend with the background)
+  double gpuMedianMs;
+};
+
+struct EffectsReport {
+  std::string scene; // the effects scene's file stem
+  std::vector<EffectCostRow> costs;
+  std::vector<UnusedEffectRow> unused;
+  std::vector<PipelineCreationRow> pipelines;
+  std::vector<ShadowResolutionRow> shadowResolutions;
+  std::vector<MsaaErrorRow> msaa;
+};
+
 struct BenchReport {
   std::string device, driver, build;
   std::vector<BenchRow> rows;
+  EffectsReport effects; // empty when BenchOptions::effects is false
   std::vector<std::pair<std::string, double>> pipelineCreations; // name, ms
   double seconds = 0;
 };
 
 // Runs the benchmark and writes results.json, results.csv, report.md, images/ and (through
-// scripts/plot_bench.py, copied beside the executable) the PNG plots into options.outDir.
+// scripts/plot_bench.py, copied beside the executable) the PNG plots into options.outDir; the
+// effects section adds results.json's "effects" and effects_{costs,unused,pipelines,
+// shadow_resolution,msaa}.csv. The pipeline-creation measurement sets SHADELAB_PIPELINE_CACHE
+// and MESA_SHADER_CACHE_DIR to a temporary folder while it runs (and restores them).
 Result<BenchReport> runBench(const BenchOptions &options);
 
 } // namespace sl

@@ -160,7 +160,9 @@ struct Material {
 enum class EnvironmentType : std::uint32_t { Sky, Image };
 
 // The environment: drawn as the background, and what reflective and refractive materials see —
-// the procedural sky, or an equirectangular image (environment.h).
+// the procedural sky, or an equirectangular image (environment.h). A scene file's six-face cube
+// environment is an Image too: the loader resamples the faces into an equirectangular image
+// (texture/cube_faces.h), whose TextureImage::source records the face files for the writer.
 struct Environment {
   bool enabled = false;
   EnvironmentType type = EnvironmentType::Sky;

@@ -20,6 +20,7 @@
 #include "scene/gltf_import.h"
 #include "scene/gltf_scene.h"
 #include "shading/shadow_views.h"
+#include "texture/cube_faces.h"
 #include "texture/procedural.h"
 #include "texture/texture_image.h"
 
@@ -333,10 +334,11 @@ glm::vec3 readDirection(const Node &n) {
 // The fields each object of the format may have.
 constexpr std::string_view kSceneFields[] = {"comment",   "camera",  "output",     "lights",
                                              "materials", "objects", "environment"};
-constexpr std::string_view kEnvironmentFields[] = {"type",  "zenith",    "horizon",   "ground",
-                                                   "image", "intensity", "colorspace"};
+constexpr std::string_view kEnvironmentFields[] = {"type",  "zenith", "horizon",   "ground",
+                                                   "image", "faces",  "intensity", "colorspace"};
 constexpr std::string_view kSkyFields[] = {"type", "zenith", "horizon", "ground"};
 constexpr std::string_view kImageEnvironmentFields[] = {"type", "image", "intensity", "colorspace"};
+constexpr std::string_view kCubeEnvironmentFields[] = {"type", "faces", "intensity", "colorspace"};
 constexpr std::string_view kRefractFields[] = {"amount", "ior"};
 constexpr std::string_view kCameraFields[] = {"position", "target", "up",           "fov_y",
                                               "near",     "far",    "orthographic", "height"};
@@ -929,6 +931,38 @@ void readObject(const Node &n, Loading &in, MaterialIndex &index) {
   in.scene->objects.push_back(std::move(object));
 }
 
+// A cube environment's six face files (cube_faces.h), resampled into the equirectangular image
+// every image environment uses, so that the GPU and the CPU reference sample one kind of image.
+// The image's source records the faces, for the scene writer.
+TextureImage readCubeFaces(const Node &env, const std::filesystem::path &dir, bool colour) {
+  const std::optional<Node> faces = member(env, "faces");
+  if (!faces)
+    fail(keyPath(env.path, "faces"),
+         "missing; an object naming the six face files px, nx, py, ny, pz, nz");
+  expectObject(*faces);
+  checkFields(*faces, kCubeFaceNames);
+  std::array<TextureImage, 6> images;
+  std::array<std::filesystem::path, 6> paths;
+  std::array<std::string, 6> facePaths;
+  for (std::size_t k = 0; k < kCubeFaceNames.size(); ++k) {
+    facePaths[k] = keyPath(faces->path, kCubeFaceNames[k]);
+    const std::optional<Node> file = member(*faces, kCubeFaceNames[k]);
+    if (!file) fail(facePaths[k], "missing; the cube needs all six faces px, nx, py, ny, pz, nz");
+    const std::string name = readString(*file);
+    if (name.empty()) fail(file->path, "must not be empty");
+    paths[k] = dir / name;
+    Result<TextureImage> loaded = loadTextureImage(paths[k], colour);
+    if (!loaded) fail(file->path, loaded.error().message);
+    images[k] = std::move(*loaded);
+  }
+  if (auto problem = checkCubeFaces(images))
+    fail(facePaths[std::size_t(problem->face)], problem->message);
+  Result<TextureImage> equirect = cubeFacesToEquirect(images);
+  if (!equirect) fail(faces->path, equirect.error().message);
+  equirect->source = cubeFacesSource(paths, colour);
+  return std::move(*equirect);
+}
+
 Scene readScene(const Json &json, const std::filesystem::path &dir) {
   const Node root{&json, ""};
   if (!json.is_object()) fail("", "a scene must be a JSON object, got " + describe(json));
@@ -943,22 +977,27 @@ Scene readScene(const Json &json, const std::filesystem::path &dir) {
     expectObject(*f);
     auto type = member(*f, "type");
     if (!type)
-      fail(keyPath(f->path, "type"),
-           "missing; \"sky\" (the procedural sky) or \"image\" (an equirectangular image)");
+      fail(keyPath(f->path, "type"), "missing; \"sky\" (the procedural sky), \"image\" (an "
+                                     "equirectangular image) or \"cube\" (six cube faces)");
     const std::string kind = (*type)->is_string() ? (*type)->get<std::string>() : "";
-    if (kind != "sky" && kind != "image")
-      fail(type->path, "must be \"sky\" or \"image\", got " + describe(**type));
-    const bool image = kind == "image";
-    checkFields(*f, image ? Fields(kImageEnvironmentFields) : Fields(kSkyFields),
-                kEnvironmentFields, image ? "an image environment" : "the sky");
+    if (kind != "sky" && kind != "image" && kind != "cube")
+      fail(type->path, "must be \"sky\", \"image\" or \"cube\", got " + describe(**type));
+    const bool cube = kind == "cube";
+    const bool image = kind == "image" || cube;
+    checkFields(*f,
+                cube    ? Fields(kCubeEnvironmentFields)
+                : image ? Fields(kImageEnvironmentFields)
+                        : Fields(kSkyFields),
+                kEnvironmentFields,
+                cube    ? "a cube environment"
+                : image ? "an image environment"
+                        : "the sky");
     scene.environment.enabled = true;
     if (auto c = member(*f, "zenith")) scene.environment.zenith = readColor(*c);
     if (auto c = member(*f, "horizon")) scene.environment.horizon = readColor(*c);
     if (auto c = member(*f, "ground")) scene.environment.ground = readColor(*c);
     if (image) {
       scene.environment.type = EnvironmentType::Image;
-      const std::optional<Node> file = member(*f, "image");
-      if (!file) fail(keyPath(f->path, "image"), "missing; the equirectangular image's file");
       bool colour = true;
       if (auto cs = member(*f, "colorspace")) {
         const std::string v = readString(*cs);
@@ -966,12 +1005,20 @@ Scene readScene(const Json &json, const std::filesystem::path &dir) {
           fail(cs->path, fmt::format("must be \"srgb\" or \"linear\", got '{}'", v));
         colour = v == "srgb";
       }
-      const std::string name = readString(*file);
-      if (name.empty()) fail(file->path, "must not be empty");
-      Result<TextureImage> loaded = loadTextureImage(dir / name, colour);
-      if (!loaded) fail(file->path, loaded.error().message);
+      TextureImage pixels;
+      if (cube) {
+        pixels = readCubeFaces(*f, dir, colour);
+      } else {
+        const std::optional<Node> file = member(*f, "image");
+        if (!file) fail(keyPath(f->path, "image"), "missing; the equirectangular image's file");
+        const std::string name = readString(*file);
+        if (name.empty()) fail(file->path, "must not be empty");
+        Result<TextureImage> loaded = loadTextureImage(dir / name, colour);
+        if (!loaded) fail(file->path, loaded.error().message);
+        pixels = std::move(*loaded);
+      }
       scene.environment.image = std::uint32_t(scene.images.size());
-      scene.images.push_back(std::move(*loaded));
+      scene.images.push_back(std::move(pixels));
       if (auto i = member(*f, "intensity")) scene.environment.intensity = readFloatAtLeast(*i, 0.0);
     }
   }

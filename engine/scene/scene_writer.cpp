@@ -577,10 +577,20 @@ Json Writer::environmentJson() {
     j["ground"] = vec(env.ground);
     return j;
   }
-  j["type"] = "image";
   const Json fields = imageFields(env.image, "the environment");
-  if (!fields.contains("image")) fail("the environment: its image is not from a file");
-  j["image"] = fields["image"];
+  if (fields.contains("faces")) {
+    // A cube environment: its image was resampled from six face files (cube_faces.h), which the
+    // source records and which are written back instead of the pixels.
+    j["type"] = "cube";
+    Json faces = Json::object();
+    for (const auto &face : fields.at("faces").items())
+      faces[face.key()] = relativePath(face.value().get<std::string>(), dir_);
+    j["faces"] = std::move(faces);
+  } else {
+    if (!fields.contains("image")) fail("the environment: its image is not from a file");
+    j["type"] = "image";
+    j["image"] = fields["image"];
+  }
   j["colorspace"] = fields["colorspace"];
   j["intensity"] = number(env.intensity);
   return j;

@@ -10,7 +10,7 @@ namespace sl {
 namespace {
 
 bool isKnownKey(const std::string &k) {
-  static const char *kKeys[] = {"1", "2", "3", "r", "f", "p", "h",
+  static const char *kKeys[] = {"1", "2", "3", "4", "r", "f", "p",     "h",
                                 "w", "a", "s", "d", "q", "e", "ctrl+s"};
   for (const char *known : kKeys)
     if (k == known) return true;
@@ -40,7 +40,7 @@ Result<std::vector<ScriptEvent>> parseInputScript(std::string_view text,
     } else if (op == "key" || op == "hold") {
       e.op = op == "key" ? ScriptOp::Key : ScriptOp::Hold;
       if (!(line >> e.name) || !isKnownKey(e.name))
-        return bad(fmt::format("{}: expected a key (1 2 3 r f p h w a s d q e ctrl+s)", op));
+        return bad(fmt::format("{}: expected a key (1 2 3 4 r f p h w a s d q e ctrl+s)", op));
       if (e.op == ScriptOp::Hold) {
         if (!(line >> n) || n < 1 || n > 100000) return bad("hold: expected KEY FRAMES");
         e.count = std::uint32_t(n);

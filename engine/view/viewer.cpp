@@ -1,6 +1,7 @@
 #include "view/viewer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <set>
 #include <thread>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/log.h"
+#include "gpu/commands.h"
 #include "gpu/image.h"
 #include "gpu/offscreen_target.h"
 #include "gpu/vk_check.h"
@@ -46,6 +48,11 @@ struct Viewer {
   GpuScene gpuScene;
   OffscreenTarget target;
   bool targetInTransferSrc = false; // the last renderFrame read it back (copy source layout)
+  // Split view (key 4): flat | Gouraud | Phong side by side, each rendered into its own third of
+  // the window, then blitted next to each other. Created on first use, resized with the window.
+  bool split = false;
+  std::array<OffscreenTarget, 3> splitTargets;
+  std::array<bool, 3> splitInTransferSrc{};
   Swapchain swapchain;
   Overlay overlay;
   VkCommandPool pool = VK_NULL_HANDLE;
@@ -83,6 +90,7 @@ struct Viewer {
     if (shaderWatch) destroyShaderWatch(*shaderWatch);
     if (renderer.context) {
       destroyOffscreenTarget(context, target);
+      for (OffscreenTarget &t : splitTargets) destroyOffscreenTarget(context, t);
       destroyGpuScene(renderer, gpuScene);
       destroyRenderer(renderer);
     }
@@ -132,6 +140,8 @@ void handleKey(Viewer &v, std::string_view key) {
     v.shading = ShadingMethod::Gouraud;
   else if (key == "3")
     v.shading = ShadingMethod::Phong;
+  else if (key == "4")
+    v.split = !v.split;
   else if (key == "r")
     v.scene.camera = v.initialCamera;
   else if (key == "f") {
@@ -178,7 +188,7 @@ void installCallbacks(Viewer &v) {
       glfwSetWindowShouldClose(w, GLFW_TRUE);
     else if (key == GLFW_KEY_S && (mods & GLFW_MOD_CONTROL))
       handleKey(v, "ctrl+s");
-    else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_3)
+    else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_4)
       handleKey(v, std::string(1, char('1' + key - GLFW_KEY_1)));
     else if (key == GLFW_KEY_R || key == GLFW_KEY_F || key == GLFW_KEY_P || key == GLFW_KEY_H)
       handleKey(v, std::string(1, char('a' + key - GLFW_KEY_A)));
@@ -266,10 +276,58 @@ Result<void> waitForReload(Viewer &v, const ScriptEvent &e) {
   return {};
 }
 
+// The split view's thirds: each a third of the window's width (the last pixels of a width that
+// is not a multiple of 3 stay background), full height, in the viewer's sRGB format.
+void ensureSplitTargets(Viewer &v) {
+  const VkExtent2D extent{std::max(v.target.extent.width / 3, 1u), v.target.extent.height};
+  for (OffscreenTarget &t : v.splitTargets) {
+    if (t.color.image && t.extent.width == extent.width && t.extent.height == extent.height)
+      continue;
+    vkDeviceWaitIdle(v.context.device);
+    destroyOffscreenTarget(v.context, t);
+    t = createOffscreenTarget(v.context, extent, ColorFormat::Srgb8,
+                              std::uint32_t(v.target.samples));
+  }
+}
+
+// The split view as one image: the three methods' renders side by side, each as `render
+// --shading M --size (W/3)xH` would draw it.
+Result<void> writeSplitScreenshot(Viewer &v, const Scene &scene, const fs::path &path) {
+  ensureSplitTargets(v);
+  const VkExtent2D third = v.splitTargets[0].extent;
+  const std::uint32_t width = 3 * third.width, height = third.height;
+  if (isFloatImageFormat(path)) {
+    ImageF image = makeImage(width, height, glm::vec4(0.0f));
+    OffscreenTarget t = createOffscreenTarget(v.context, third, ColorFormat::Float32,
+                                              std::uint32_t(v.target.samples));
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      renderFrame(v.renderer, v.gpuScene, scene, t, {.shading = kAllShadingMethods[i]});
+      const ImageF part = readbackImage(t);
+      for (std::uint32_t y = 0; y < height; ++y)
+        for (std::uint32_t x = 0; x < third.width; ++x)
+          image.at(i * third.width + x, y) = part.at(x, y);
+    }
+    destroyOffscreenTarget(v.context, t);
+    return writeImage(path, image);
+  }
+  std::vector<std::uint8_t> bytes(std::size_t(width) * height * 4);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    renderFrame(v.renderer, v.gpuScene, scene, v.splitTargets[i],
+                {.shading = kAllShadingMethods[i]});
+    v.splitInTransferSrc[i] = true;
+    const std::vector<std::uint8_t> part = readbackBytes(v.splitTargets[i]);
+    for (std::uint32_t y = 0; y < height; ++y)
+      std::copy_n(part.begin() + std::ptrdiff_t(y) * third.width * 4, third.width * 4,
+                  bytes.begin() + (std::ptrdiff_t(y) * width + i * third.width) * 4);
+  }
+  return writeImage8(path, width, height, bytes);
+}
+
 // The offscreen image of the scene as it is now (8-bit formats: the viewer's own sRGB target;
 // float formats: a float target of the same size, as `render` does).
 Result<void> writeScreenshot(Viewer &v, const Scene &scene, const fs::path &path) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
+  if (v.split) return writeSplitScreenshot(v, scene, path);
   const FrameOptions options{.shading = v.shading, .readback = true};
   if (isFloatImageFormat(path)) {
     OffscreenTarget t = createOffscreenTarget(v.context, v.target.extent, ColorFormat::Float32,
@@ -290,7 +348,7 @@ void recordPresent(Viewer &v, std::uint32_t imageIndex) {
   const VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
                                        .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
   VK_CHECK(vkBeginCommandBuffer(v.cmd, &begin));
-  if (!v.targetInTransferSrc)
+  if (!v.targetInTransferSrc && !v.split)
     transitionImage(v.cmd, v.target.color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                     VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -308,8 +366,35 @@ void recordPresent(Viewer &v, std::uint32_t imageIndex) {
                            .srcOffsets = {{0, 0, 0}, {int(src.width), int(src.height), 1}},
                            .dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
                            .dstOffsets = {{0, 0, 0}, {int(dst.width), int(dst.height), 1}}};
-  vkCmdBlitImage(v.cmd, v.target.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, swapImage.image,
-                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, VK_FILTER_NEAREST);
+  if (!v.split) {
+    vkCmdBlitImage(v.cmd, v.target.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                   swapImage.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region,
+                   VK_FILTER_NEAREST);
+  } else { // the background where the thirds leave pixels (widths not a multiple of 3), then them
+    const glm::vec3 bg = v.scene.output.background;
+    const VkClearColorValue clear{{bg.r, bg.g, bg.b, 1.0f}};
+    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(v.cmd, swapImage.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &clear, 1,
+                         &all);
+    memoryBarrier(v.cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      const OffscreenTarget &t = v.splitTargets[i];
+      if (!v.splitInTransferSrc[i])
+        transitionImage(v.cmd, t.color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+      const int w = int(t.extent.width), h = int(t.extent.height);
+      const VkImageBlit third{.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+                              .srcOffsets = {{0, 0, 0}, {w, h, 1}},
+                              .dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+                              .dstOffsets = {{int(i) * w, 0, 0}, {int(i + 1) * w, h, 1}}};
+      vkCmdBlitImage(v.cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, swapImage.image,
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &third, VK_FILTER_NEAREST);
+    }
+  }
   const VkRenderPassBeginInfo pass{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO,
                                    .renderPass = v.swapchain.overlayPass,
                                    .framebuffer = v.swapchain.framebuffers[imageIndex],
@@ -357,9 +442,20 @@ bool drawFrame(Viewer &v) {
   }
   patchMaterials(v);
   const Scene scene = frameScene(v);
-  const FrameTiming timing = renderFrame(v.renderer, v.gpuScene, scene, v.target,
-                                         {.shading = v.shading, .readback = false});
-  v.targetInTransferSrc = false;
+  FrameTiming timing;
+  if (!v.split) {
+    timing = renderFrame(v.renderer, v.gpuScene, scene, v.target,
+                         {.shading = v.shading, .readback = false});
+    v.targetInTransferSrc = false;
+  } else {
+    ensureSplitTargets(v);
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      const FrameTiming t = renderFrame(v.renderer, v.gpuScene, scene, v.splitTargets[i],
+                                        {.shading = kAllShadingMethods[i], .readback = false});
+      timing.gpuMs += t.gpuMs;
+      v.splitInTransferSrc[i] = false;
+    }
+  }
   if (v.creationsAtReload) reportPipelineRecreation(v);
   for (const fs::path &path : v.pendingScreenshots) {
     if (Result<void> ok = writeScreenshot(v, scene, path); !ok) {

@@ -118,7 +118,7 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, uint index, GpuMaterial m,
   if (ndotl > real(0)) {
     real f = local ? attenuationFactor(light, d) : real(1);
     if (spot) f *= spotFactor(light, l);
-    f *= SL_SHADOW(index, p, n, l, ndotl, d);
+    if (f > real(0)) f *= SL_SHADOW(index, p, n, l, ndotl, d); // no lookup outside a spot's cone
     real spec = specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto);
     s.diffuse += (f * ndotl) * vec3(light.diffuse);
     s.specular += (f * spec) * vec3(light.specular);

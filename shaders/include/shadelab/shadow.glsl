@@ -52,12 +52,18 @@ float shadowVisibility(uint lightIndex, vec3 p, vec3 n, float ndotl) {
   vec2 texelUv = 1.0 / vec2(textureSize(shadowMaps, 0).xy);
   float sum = 0.0;
   int r = int(radius);
-  // textureGrad with zero derivatives: the base level in every stage (the flat pass is a compute
-  // shader and Gouraud shades in the vertex shader, where texture() has no implicit level).
+  // Fragment shaders use texture() (the map has one level); other stages have no implicit level
+  // and use textureGrad with zero derivatives (the flat pass is a compute shader and Gouraud
+  // shades in the vertex shader). On lavapipe textureGrad is the slower path.
   for (int y = -r; y <= r; ++y)
-    for (int x = -r; x <= r; ++x)
-      sum += textureGrad(shadowMaps, vec4(uv + vec2(x, y) * texelUv, float(viewIndex), reference),
-                         vec2(0.0), vec2(0.0));
+    for (int x = -r; x <= r; ++x) {
+      vec4 coord = vec4(uv + vec2(x, y) * texelUv, float(viewIndex), reference);
+#ifdef SL_FRAGMENT_STAGE
+      sum += texture(shadowMaps, coord);
+#else
+      sum += textureGrad(shadowMaps, coord, vec2(0.0), vec2(0.0));
+#endif
+    }
   float taps = float((2 * r + 1) * (2 * r + 1));
   return sum / taps;
 }

@@ -90,6 +90,8 @@ target_link_libraries(shadelab_batch PUBLIC shadelab_render Threads::Threads
 # libraries without targets, so they are linked by name from the system folder.
 find_package(glslang CONFIG REQUIRED)
 add_library(shadelab_shader_compiler STATIC gpu/shader_compiler.cpp)
+# Debian's glslang is built without RTTI: UBSan's vptr check needs typeinfo it does not have.
+target_compile_options(shadelab_shader_compiler PRIVATE -fno-sanitize=vptr)
 target_include_directories(shadelab_shader_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadelab_shader_compiler PUBLIC fmt::fmt
   PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits SPIRV-Tools)

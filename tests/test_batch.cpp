@@ -14,7 +14,9 @@
 #include <string>
 #include <thread>
 
+#include <OpenImageIO/imageio.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <spawn.h>
@@ -343,6 +345,46 @@ TEST(WorkerPool, BoundsTheTasksInFlightAndRunsThemAll) {
     EXPECT_EQ(ran, 40);
   }
   EXPECT_LE(peak, 2 + 3 + 1) << "threads + queue capacity + the one being submitted";
+}
+
+// The batch's PNG path: RGB straight from the readback buffer, level 1, unfiltered rows. The
+// pixels must be exactly those given, whatever the level and filter.
+TEST(ImageIo, FastPngLevelsKeepEveryPixelExactly) {
+  const std::uint32_t w = 97, h = 61; // odd sizes: no row padding assumptions
+  std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4), rgb(std::size_t(w) * h * 3);
+  std::uint32_t state = 12345;
+  for (std::size_t i = 0; i < std::size_t(w) * h; ++i)
+    for (int c = 0; c < 4; ++c) {
+      state = state * 1664525u + 1013904223u; // noise, and a gradient in red
+      const auto v = std::uint8_t(c == 0 ? (i % w) * 255 / w : state >> 24);
+      rgba[4 * i + c] = v;
+      if (c < 3) rgb[3 * i + c] = v;
+    }
+  std::vector<std::uint8_t> converted(rgb.size());
+  rgbaToRgb8(rgba.data(), std::size_t(w) * h, converted.data());
+  EXPECT_EQ(converted, rgb);
+
+  const fs::path dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / "imageio_fast_png";
+  fs::create_directories(dir);
+  const auto decoded = [](const fs::path &path) {
+    auto in = OIIO::ImageInput::open(path.string());
+    std::vector<std::uint8_t> px;
+    if (!in || in->spec().nchannels != 3) return px;
+    px.resize(std::size_t(in->spec().width) * in->spec().height * 3);
+    if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data())) px.clear();
+    return px;
+  };
+  for (int level : {-1, 0, 1, 6, 9}) {
+    const fs::path a = dir / fmt::format("rgba_{}.png", level);
+    const fs::path b = dir / fmt::format("rgb_{}.png", level);
+    ASSERT_TRUE(writeImage8(a, w, h, rgba, level).ok()) << level;
+    ASSERT_TRUE(writeImageRgb8(b, w, h, rgb, level).ok()) << level;
+    EXPECT_EQ(decoded(a), rgb) << "level " << level;
+    EXPECT_EQ(decoded(b), rgb) << "level " << level;
+  }
+  EXPECT_FALSE(writeImageRgb8(dir / "short.png", w, h, std::span(rgb).first(rgb.size() - 1), 1))
+      << "a buffer of the wrong size is an error, not a read past its end";
+  EXPECT_FALSE(fs::exists(dir / "short.png"));
 }
 
 // ---- the executable, end to end ----------------------------------------------------------------

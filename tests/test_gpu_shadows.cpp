@@ -134,7 +134,7 @@ void ShadowAcne::check(float elevation, bool unbiased) {
   Scene s = boxOnPlane(128);
   Light l = shadowed(LightType::Directional, elevation);
   l.shadows = LightShadows{.enabled = true}; // the defaults
-  if (unbiased) l.shadows.bias = l.shadows.slopeBias = 0.0f;
+  if (unbiased) l.shadows.bias = l.shadows.slopeBias = l.shadows.normalOffset = 0.0f;
   s.lights.push_back(l);
   Scene open = s;
   open.lights.back().shadows.enabled = false;

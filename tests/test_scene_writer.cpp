@@ -78,6 +78,7 @@ void compareLights(Diff &d, const std::string &at, const Light &a, const Light &
   d.check(at + ".shadows.resolution", a.shadows.resolution, b.shadows.resolution);
   d.check(at + ".shadows.bias", a.shadows.bias, b.shadows.bias);
   d.check(at + ".shadows.slopeBias", a.shadows.slopeBias, b.shadows.slopeBias);
+  d.check(at + ".shadows.normalOffset", a.shadows.normalOffset, b.shadows.normalOffset);
   d.check(at + ".shadows.pcf", a.shadows.pcf, b.shadows.pcf);
 }
 
@@ -250,7 +251,7 @@ const char *kEveryField = R"({
      "direction": [-0.3, -1, -0.2], "shadows": true},
     {"type": "point", "name": "bulb", "ambient": [0.01, 0, 0], "diffuse": [1, 0.5, 0.25],
      "position": [0, 3, 1], "attenuation": [1, 0.09, 0.032],
-     "shadows": {"resolution": 256, "bias": 0.5, "slope_bias": 2, "pcf": 5}},
+     "shadows": {"resolution": 256, "bias": 0.5, "slope_bias": 2, "pcf": 5, "normal_offset": 0.5}},
     {"type": "spot", "diffuse": [1, 1, 1], "specular": [0.3, 0.3, 0.3], "position": [2, 4, 2],
      "direction": [-1, -2, -1], "attenuation": [0.5, 0, 0.1], "cutoff": 27.5, "exponent": 8}
   ],

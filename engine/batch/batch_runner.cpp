@@ -147,25 +147,31 @@ ColorFormat targetFormat(const fs::path &output, bool linear) {
 
 // ---- frames: copied out of the readback buffer, then encoded and written by the pool -----------
 
+// What a frame holds while it waits for an encoder: 8-bit frames as RGB, converted straight out
+// of the mapped readback buffer (the one copy of the frame the render thread makes; the PNG, JPEG,
+// ... outputs are RGB, so alpha would be dropped anyway), float frames as RGBA.
 struct FramePixels {
   ColorFormat format;
   std::uint32_t width, height;
-  ImageF linear;                   // Float32 targets
-  std::vector<std::uint8_t> rgba8; // 8-bit targets: the texels as stored (sRGB or linear)
+  ImageF linear;                  // Float32 targets
+  std::vector<std::uint8_t> rgb8; // 8-bit targets: the texels as stored (sRGB or linear), no alpha
 };
 
 FramePixels copyPixels(const OffscreenTarget &t) {
   FramePixels p{t.format, t.extent.width, t.extent.height, {}, {}};
-  if (t.format == ColorFormat::Float32)
+  if (t.format == ColorFormat::Float32) {
     p.linear = readbackImage(t);
-  else
-    p.rgba8 = readbackBytes(t);
+  } else {
+    const std::size_t pixels = std::size_t(t.extent.width) * t.extent.height;
+    p.rgb8.resize(pixels * 3);
+    rgbaToRgb8(static_cast<const std::uint8_t *>(t.readback.mapped), pixels, p.rgb8.data());
+  }
   return p;
 }
 
 Result<void> writeFrame(const fs::path &path, const FramePixels &p, int pngCompression) {
   if (p.format == ColorFormat::Float32) return writeImage(path, p.linear);
-  return writeImage8(path, p.width, p.height, p.rgba8, pngCompression);
+  return writeImageRgb8(path, p.width, p.height, p.rgb8, pngCompression);
 }
 
 // ---- the run -----------------------------------------------------------------------------------

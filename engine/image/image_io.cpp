@@ -15,6 +15,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr int kPngFilterNone = 8; // libpng's PNG_FILTER_NONE, as OpenImageIO's png:filter takes it
+
 std::string lowerExtension(const fs::path &p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -32,6 +34,9 @@ Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_
   OIIO::ImageSpec spec(int(width), int(height), channels, type);
   if (srgb) spec.attribute("oiio:ColorSpace", "sRGB");
   if (pngCompression >= 0) spec.attribute("png:compressionLevel", std::min(pngCompression, 9));
+  // At the speed-first levels, adaptive row filtering (libpng tries all five filters on every
+  // row) costs more than zlib itself and gains < 1 % of file size: write rows unfiltered.
+  if (pngCompression >= 0 && pngCompression <= 1) spec.attribute("png:filter", kPngFilterNone);
   if (type == OIIO::TypeDesc::FLOAT && channels == 4) spec.alpha_channel = 3;
   const fs::path tmp = temporaryPathBeside(path);
   if (!out->open(tmp.string(), spec))
@@ -101,11 +106,26 @@ Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) 
                      !linear);
 }
 
+void rgbaToRgb8(const std::uint8_t *rgba, std::size_t pixels, std::uint8_t *rgb) {
+  for (std::size_t i = 0; i < pixels; ++i) {
+    rgb[3 * i] = rgba[4 * i];
+    rgb[3 * i + 1] = rgba[4 * i + 1];
+    rgb[3 * i + 2] = rgba[4 * i + 2];
+  }
+}
+
 Result<void> writeImage8(const fs::path &path, std::uint32_t width, std::uint32_t height,
                          const std::vector<std::uint8_t> &rgba, int pngCompression) {
   std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
-  for (std::size_t i = 0; i < std::size_t(width) * height; ++i)
-    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgba[4 * i + c];
+  rgbaToRgb8(rgba.data(), std::size_t(width) * height, rgb.data());
+  return writeImageRgb8(path, width, height, rgb, pngCompression);
+}
+
+Result<void> writeImageRgb8(const fs::path &path, std::uint32_t width, std::uint32_t height,
+                            std::span<const std::uint8_t> rgb, int pngCompression) {
+  if (rgb.size() != std::size_t(width) * height * 3)
+    return Error{fmt::format("{}: {} bytes of RGB for a {}x{} image", path.string(), rgb.size(),
+                             width, height)};
   return writeAtomic(path, width, height, 3, OIIO::TypeDesc::UINT8, rgb.data(), true,
                      pngCompression);
 }

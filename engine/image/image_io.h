@@ -5,7 +5,9 @@
 // Writes are atomic: a temporary file beside the output, renamed when complete, so a failure
 // never leaves a partial or half-written file.
 #include <cstdint>
+#include <cstddef>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 #include "core/result.h"
@@ -25,10 +27,24 @@ Result<void> writeImage(const std::filesystem::path &path, const ImageF &image,
 
 // Already-encoded 8-bit RGBA texels (e.g. read back from an RGBA8 sRGB target) -> 8-bit file (RGB).
 // pngCompression: zlib level 0 (none, fastest) … 9 for PNG outputs; −1 keeps OpenImageIO's
-// default (6). Level 1 encodes about 2.5× faster than 6 for files about 1.5× larger.
+// default (6). Level 1 encodes about 2.5× faster than 6 for files about 1.5× larger. At levels 0
+// and 1 (the speed-first levels) PNG rows are written unfiltered (`png:filter` PNG_FILTER_NONE)
+// instead of libpng's adaptive per-row choice: at level 1 that is another 2–2.5× faster to encode
+// for files about 3 % larger (the default scene's turntable, docs/batch.md#measured); levels 2–9
+// keep the adaptive filters, which pay off when zlib searches harder.
 Result<void> writeImage8(const std::filesystem::path &path, std::uint32_t width,
                          std::uint32_t height, const std::vector<std::uint8_t> &rgba,
                          int pngCompression = -1);
+
+// The same for tightly packed 8-bit RGB texels (width × height × 3 bytes, rows top to bottom),
+// written as they are: for a caller that has already dropped alpha (the batch converts straight
+// from the readback buffer, saving a copy of the frame).
+Result<void> writeImageRgb8(const std::filesystem::path &path, std::uint32_t width,
+                            std::uint32_t height, std::span<const std::uint8_t> rgb,
+                            int pngCompression = -1);
+
+// Drops alpha: `pixels` RGBA texels -> tightly packed RGB (rgb.size() == 3 × pixels).
+void rgbaToRgb8(const std::uint8_t *rgba, std::size_t pixels, std::uint8_t *rgb);
 
 // Any file OpenImageIO reads, as linear float RGBA (8-bit files are taken to be sRGB-encoded
 // unless linear; a missing alpha channel becomes 1).

@@ -42,6 +42,9 @@ struct LightShadows {
   float bias = 1.0f;      // constant depth bias, in shadow-map texels at the receiver (≥ 0)
   float slopeBias = 1.0f; // slope-scaled bias: times tan(angle between n and l), in texels (≥ 0)
   std::uint32_t pcf = 3;  // PCF kernel width in taps (1, 3, 5, 7): 1 = one bilinear test
+  // Normal offset: the test point moves off the surface along n by this times the kernel's reach
+  // (r + 1 texels) times sin θ (≥ 0; 0 = none).
+  float normalOffset = 1.0f;
 };
 
 struct Light {

@@ -368,7 +368,8 @@ constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambie
 constexpr std::string_view kSpotLightFields[] = {
     "name",      "type",        "ambient", "diffuse",  "specular", "position",
     "direction", "attenuation", "cutoff",  "exponent", "shadows"};
-constexpr std::string_view kShadowFields[] = {"resolution", "bias", "slope_bias", "pcf"};
+constexpr std::string_view kShadowFields[] = {"resolution", "bias", "slope_bias", "pcf",
+                                              "normal_offset"};
 // Meshes: each type reads its own subset of these.
 constexpr std::string_view kMeshFields[] = {"type", "radius",   "tube",  "height",
                                             "size", "segments", "rings", "subdivisions"};
@@ -465,13 +466,15 @@ LightShadows readShadows(const Node &n) {
     return s;
   }
   if (!(*n).is_object())
-    fail(n.path, "must be true, false or an object {resolution, bias, slope_bias, pcf}, got " +
+    fail(n.path, "must be true, false or an object {resolution, bias, slope_bias, pcf, "
+                 "normal_offset}, got " +
                      describe(*n));
   checkFields(n, kShadowFields);
   s.enabled = true;
   if (auto f = member(n, "resolution")) s.resolution = readIntegerIn(*f, 16, 8192);
   if (auto f = member(n, "bias")) s.bias = readFloatAtLeast(*f, 0.0);
   if (auto f = member(n, "slope_bias")) s.slopeBias = readFloatAtLeast(*f, 0.0);
+  if (auto f = member(n, "normal_offset")) s.normalOffset = readFloatAtLeast(*f, 0.0);
   if (auto f = member(n, "pcf")) {
     s.pcf = readIntegerIn(*f, 1, 7);
     if (s.pcf % 2 == 0) fail(f->path, fmt::format("must be odd (1, 3, 5 or 7), got {}", s.pcf));

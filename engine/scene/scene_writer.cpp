@@ -134,6 +134,7 @@ Json lightJson(const Light &l) {
     j["shadows"] = {{"resolution", l.shadows.resolution},
                     {"bias", number(l.shadows.bias)},
                     {"slope_bias", number(l.shadows.slopeBias)},
+                    {"normal_offset", number(l.shadows.normalOffset)},
                     {"pcf", l.shadows.pcf}};
   return j;
 }

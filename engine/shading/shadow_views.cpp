@@ -145,6 +145,7 @@ fitShadowViews(const Scene &scene, const ShadowLayout &layout, const Bounds &bou
       views[first + f].params.y = l.shadows.bias;
       views[first + f].params.z = l.shadows.slopeBias;
       views[first + f].params.w = radius;
+      views[first + f].offsets.x = l.shadows.normalOffset;
     }
   }
   return views;

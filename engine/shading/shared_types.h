@@ -48,7 +48,7 @@ static_assert(offsetof(GpuObject, offsets) == 128);
 static_assert(sizeof(GpuDrawConstants) == 96);
 static_assert(offsetof(GpuDrawConstants, material) == 16);
 static_assert(sizeof(GpuFace) == 32);
-static_assert(sizeof(GpuShadowView) == 112);
+static_assert(sizeof(GpuShadowView) == 128);
 static_assert(offsetof(GpuShadowView, params) == 96);
 static_assert(offsetof(GpuFrame, lightCounts) == 96);
 static_assert(offsetof(GpuFrame, environment) == 112);

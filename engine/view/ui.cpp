@@ -153,6 +153,8 @@ void buildPanel(PanelState &s, bool visible) {
     ImGui::SameLine();
     ImGui::RadioButton("Phong", &method, 3);
     *s.shading = method == 0 ? std::nullopt : std::optional(ShadingMethod(method - 1));
+    if (!s.features.empty() && ImGui::CollapsingHeader("effects and passes"))
+      ImGui::TextUnformatted(s.features.c_str());
     if (ImGui::CollapsingHeader("lights", ImGuiTreeNodeFlags_DefaultOpen))
       for (std::size_t i = 0; i < s.scene->lights.size(); ++i) {
         Light &l = s.scene->lights[i];

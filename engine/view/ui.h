@@ -40,6 +40,9 @@ struct PanelState {
   // Set when a texture's wrap or filter was edited: samplers (and, for trilinear, the mip chain)
   // change, so the viewer rebuilds the scene's textures; still no pipeline changes.
   bool texturesEdited = false;
+  // What the scene uses and the passes a frame records (describeFeatures), for the "effects and
+  // passes" section; derived each frame from the scene as drawn (lights switched off left out).
+  std::string features;
 };
 
 struct Overlay {

@@ -14,6 +14,7 @@
 #include "gpu/offscreen_target.h"
 #include "gpu/vk_check.h"
 #include "image/image_io.h"
+#include "render/features.h"
 #include "render/gpu_scene.h"
 #include "render/render_frame.h"
 #include "render/renderer.h"
@@ -442,6 +443,7 @@ bool drawFrame(Viewer &v) {
   }
   patchMaterials(v);
   const Scene scene = frameScene(v);
+  v.panel.features = describeFeatures(deriveFeatures(scene, v.shading));
   FrameTiming timing;
   if (!v.split) {
     timing = renderFrame(v.renderer, v.gpuScene, scene, v.target,

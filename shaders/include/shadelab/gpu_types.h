@@ -72,6 +72,7 @@ struct GpuShadowView {
   vec4 params;   // x: one texel's size in scene units (orthographic), or per unit of view depth
                  // (perspective); y: constant bias and z: slope-scaled bias, both in texels;
                  // w: PCF radius r (a (2r+1)² kernel of bilinear tests)
+  vec4 offsets;  // x: normal offset, in kernel reaches (r + 1 texels) times sin θ; yzw: unused
 };
 
 struct GpuFrame {

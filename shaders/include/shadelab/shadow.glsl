@@ -35,17 +35,24 @@ float shadowVisibility(uint lightIndex, vec3 p, vec3 n, float ndotl) {
     viewIndex += cubeFace(p - vec3(view.origin));
     view = shadowViews[viewIndex];
   }
-  vec3 rel = p - vec3(view.origin);
-  float along = dot(rel, vec3(view.axis));
   bool perspective = view.origin.w > 0.5;
-  float distance = perspective ? length(rel) : along;
-  float texel = perspective ? view.params.x * max(along, 0.0) : view.params.x;
   float radius = view.params.w;
+  float texel = perspective ? view.params.x * max(dot(p - vec3(view.origin), vec3(view.axis)), 0.0)
+                            : view.params.x;
   // tan θ from cos θ = n·l, capped where grazing light makes it explode (the term is then dim).
   float c = clamp(ndotl, 1e-3, 1.0);
-  float tanTheta = min(sqrt(max(1.0 - c * c, 0.0)) / c, 10.0);
+  float sinTheta = sqrt(max(1.0 - c * c, 0.0));
+  float tanTheta = min(sinTheta / c, 10.0);
   float bias = texel * (view.params.y + view.params.z * tanTheta * (radius + 1.0));
-  vec4 clip = view.viewProj * vec4(p, 1.0);
+  // Normal offset: the test point moves off the surface along n by the kernel's reach times
+  // sin θ (times the light's normal_offset), so that under grazing light its taps leave the
+  // receiver's own footprint in the map (the texels a convex edge shares with the caster's other
+  // face would darken it).
+  vec3 q = p + n * (texel * (radius + 1.0) * sinTheta * view.offsets.x);
+  vec3 rel = q - vec3(view.origin);
+  float along = dot(rel, vec3(view.axis));
+  float distance = perspective ? length(rel) : along;
+  vec4 clip = view.viewProj * vec4(q, 1.0);
   if (!(clip.w > 0.0)) return 1.0; // behind a perspective view: outside its frustum, lit
   vec2 uv = vec2(clip) / clip.w * 0.5 + 0.5;
   float reference = clamp((distance - bias) * view.axis.w, 0.0, 1.0);

@@ -68,3 +68,8 @@ add_dependencies(test_gpu_textured shadelab_shaders)
 shadelab_test(test_gpu_shadows LIBS shadelab_render shadelab_reference
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_shadows.cpp)
 add_dependencies(test_gpu_shadows shadelab_shaders)
+
+# Only what a scene uses: passes and pipeline variants for a matrix of feature sets.
+shadelab_test(test_feature_matrix LIBS shadelab_render
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_feature_matrix.cpp)
+add_dependencies(test_feature_matrix shadelab_shaders)

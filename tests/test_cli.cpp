@@ -77,6 +77,25 @@ TEST_F(Cli, FramesPrintsTimestampStatistics) {
   EXPECT_NE(r.output.find("first frame"), std::string::npos) << r.output;
 }
 
+// --explain names the shadow pass and the variants it created, and a scene without shadows has
+// neither.
+TEST_F(Cli, ExplainListsTheShadowPassOnlyWhenALightCastsShadows) {
+  CliRun r = shadelab("render " + scene("box_on_plane.json") + " --size 64x64 --explain -o " +
+                      (dir / "s.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("shadows: 1 light(s), 1 map view(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  shadow (depth only: 1 view(s) of 1024×1024"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("phong a1 d1 p0 s0 phong shadows"), std::string::npos) << r.output;
+  r = shadelab("render " + scene("default.json") + " --size 64x48 --explain -o " +
+               (dir / "d.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("shadows: none (no shadow pass, no shadow code)"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("shadow ("), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(" shadows\n"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, MissingSceneFailsWithOneLineNamingIt) {
   const fs::path out = dir / "x.png";
   CliRun r = shadelab("render " + (dir / "nope.json").string() + " -o " + out.string());

@@ -75,7 +75,7 @@ std::string describeFeatures(const SceneFeatures &f) {
            : std::string("textures: none (no sampling code)\n");
   s += f.shadowLights
            ? fmt::format("shadows: {} light(s), {} map view(s) ({} cube(s) of six), {}×{} texels; "
-                         "the shadow test compiled into every lit pipeline\n",
+                         "the shadow test compiled in for those lights only\n",
                          f.shadowLights, f.shadowViews, f.shadowCubes, f.shadowResolution,
                          f.shadowResolution)
            : std::string("shadows: none (no shadow pass, no shadow code)\n");

@@ -28,8 +28,10 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
           .environment = (environment || o.compileAllEffects) && kind != PipelineKind::Constant,
           .texture = kind == PipelineKind::Constant ? gpu::kTextureNone : d.texture,
           .proxy = kind == PipelineKind::Constant ? 0u : d.proxy,
-          .shadows =
-              (s.shadowLayout.any() || o.compileAllEffects) && kind != PipelineKind::Constant};
+          // Compiled in everywhere, every light tested at run time: the benchmarks' alternative.
+          .shadowLights = kind == PipelineKind::Constant ? 0u
+                          : o.compileAllEffects          ? ~0u
+                                                         : s.shadowLayout.lightMask};
 }
 
 // Every object's depth from each shadow view, into that view's layer of the shadow-map array.
@@ -46,7 +48,7 @@ void recordShadowPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd) {
                                .lights = {},
                                .specular = SpecularModel::Phong,
                                .colorFormat = VK_FORMAT_UNDEFINED,
-                               .shadows = true};
+                               .shadowLights = 0};
   const VkPipeline pipeline = graphicsPipeline(r, key);
   const VkExtent2D extent = s.shadowMap.extent;
   const VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0.0f, 1.0f};

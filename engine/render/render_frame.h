@@ -20,7 +20,8 @@ struct FrameOptions {
   bool readback = true;                 // copy the colour into the target's readback buffer
   // Benchmarks only: compile the environment and shadow code into every pipeline, whether or not
   // the scene uses it (the "everything compiled in, disabled at run time" comparison of
-  // docs/benchmarks.md). Lights without shadows skip the shadow test by a uniform branch.
+  // docs/benchmarks.md). Every light is then shadow-tested, and those without shadows skip it by a
+  // run-time branch.
   bool compileAllEffects = false;
   std::uint32_t naive = 0; // gpu::kNaive* bits: negative controls for the checker's tests
 };

@@ -53,7 +53,7 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecEnvironment), k.environment ? 1u : 0u},
           {std::uint32_t(gpu::kSpecTexture), k.texture},
           {std::uint32_t(gpu::kSpecProxy), k.proxy},
-          {std::uint32_t(gpu::kSpecShadows), k.shadows ? 1u : 0u}};
+          {std::uint32_t(gpu::kSpecShadows), k.shadowLights}};
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
@@ -68,7 +68,7 @@ std::string variantName(const PipelineVariantKey &k, const char *suffix) {
       k.texture == gpu::kTextureMesh    ? " textured"
       : k.texture == gpu::kTextureProxy ? fmt::format(" mapped-{}", proxies[k.proxy % 4])
                                         : "",
-      k.shadows ? " shadows" : "");
+      k.shadowLights ? " shadows" : "");
 }
 
 } // namespace

@@ -44,12 +44,14 @@ struct PipelineVariantKey {
   bool environment = false;  // the material reflects or refracts the scene's environment
   std::uint32_t texture = gpu::kTextureNone; // gpu::kTexture*: how the material is textured
   std::uint32_t proxy = 0;                   // kTextureProxy: the proxy (kProxy*, mapping.h)
-  bool shadows = false;                      // some light casts shadows: shadow.glsl compiled in
+  // Which lights (by index in the GPU's light array) cast shadows: kSpecShadows, 0 = no shadow
+  // code (gpu::kShadowLightsBeyond: some light at index ≥ 31 does, tested at run time).
+  std::uint32_t shadowLights = 0;
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
                         k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples, k.environment,
-                        k.texture, k.proxy, k.shadows);
+                        k.texture, k.proxy, k.shadowLights);
     };
     return t(*this) < t(o);
   }

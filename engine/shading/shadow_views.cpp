@@ -32,14 +32,16 @@ bool cubeShadows(const Light &light) {
 
 ShadowLayout shadowLayout(const Scene &scene) {
   ShadowLayout layout;
-  for (std::uint32_t index : packedLightOrder(scene)) {
-    const Light &l = scene.lights[index];
+  for (std::uint32_t sceneIndex : packedLightOrder(scene)) {
+    const Light &l = scene.lights[sceneIndex];
     const std::uint32_t views = cubeShadows(l) ? gpu::kCubeShadowViews : 1u;
     if (!l.shadows.enabled || l.type == LightType::Ambient ||
         layout.views + views > gpu::kMaxShadowViews) {
       layout.firstView.push_back(-1);
       continue;
     }
+    const std::size_t index = layout.firstView.size(); // in the GPU's order
+    layout.lightMask |= index < 31 ? 1u << index : gpu::kShadowLightsBeyond;
     layout.firstView.push_back(std::int32_t(layout.views));
     layout.views += views;
     layout.resolution = std::max(layout.resolution, l.shadows.resolution);

@@ -35,6 +35,9 @@ struct ShadowLayout {
   std::uint32_t resolution = 0; // texels per side: the largest any shadowed light asks for
   std::uint32_t lights = 0;     // lights that cast shadows
   std::uint32_t cubes = 0;      // of which with six views
+  // Bit i: light i (GPU order) casts shadows, for i < 31; bit 31: one at index ≥ 31 does
+  // (gpu::kSpecShadows).
+  std::uint32_t lightMask = 0;
   bool any() const { return views > 0; }
 };
 

@@ -144,7 +144,7 @@ void buildPanel(PanelState &s, bool visible) {
       if (s.shaderError) ImGui::PopStyleColor();
     }
     int method = s.shading->has_value() ? int(**s.shading) + 1 : 0;
-    ImGui::Text("shading (keys 1/2/3)");
+    ImGui::Text("shading (keys 1/2/3; 4: all three side by side)");
     ImGui::RadioButton("scene's", &method, 0);
     ImGui::SameLine();
     ImGui::RadioButton("flat", &method, 1);

@@ -101,7 +101,19 @@ struct Viewer {
 };
 
 // The scene as drawn this frame: lights switched off in the panel are left out.
+// The scene as drawn: a light switched off keeps its place with zero colours, so the light counts
+// (specialization constants) and the shadow maps stay as they are and nothing is recompiled;
+// only what it adds changes. A shadowed light switched off still renders its (now unused) map.
 Scene frameScene(const Viewer &v) {
+  Scene s = v.scene;
+  for (std::size_t i = 0; i < s.lights.size(); ++i)
+    if (!v.lightOn[i])
+      s.lights[i].ambient = s.lights[i].diffuse = s.lights[i].specular = glm::vec3(0.0f);
+  return s;
+}
+
+// The scene as saved: lights switched off left out.
+Scene savedScene(const Viewer &v) {
   Scene s = v.scene;
   s.lights.clear();
   for (std::size_t i = 0; i < v.scene.lights.size(); ++i)
@@ -119,7 +131,7 @@ void patchMaterials(Viewer &v) {
 // --shading, and are not saved) to a new file beside the original (scene_writer.h). The path
 // written, or the one-line error, goes to the panel and stderr whatever the log level.
 void saveEdited(Viewer &v) {
-  Result<fs::path> saved = saveEditedScene(frameScene(v));
+  Result<fs::path> saved = saveEditedScene(savedScene(v));
   if (!saved) {
     v.panel.status = saved.error().message;
     log::write(log::Level::Error, "viewer: " + saved.error().message);

@@ -59,7 +59,11 @@ const int kSpecEnvironment = 6;   // 1: the material reflects or refracts a pres
 const int kSpecNaive = 5;   // kNaive* bits: deliberately unguarded variants (negative controls)
 const int kSpecTexture = 7; // kTexture*: how the material is textured
 const int kSpecProxy = 8;   // kTextureProxy only: the proxy surface (kProxy* in mapping.h)
-const int kSpecShadows = 9; // 1: some light casts shadows (shadow.glsl is compiled in)
+// Bit i: light i of the light array casts shadows (i < 31); bit 31 (kShadowLightsBeyond): some
+// light at index ≥ 31 does, and those are told apart at run time. The shadow test is compiled in
+// only for the lights whose bit is set: the light loops unroll, so the others have no shadow code.
+const int kSpecShadows = 9;
+const uint kShadowLightsBeyond = 0x80000000u;
 
 // Negative controls for the hard-case checker (docs/robustness.md): pipelines built with these
 // bits drop one guard each, so the tests can prove the checker catches the failure it guards

@@ -22,8 +22,12 @@ layout(constant_id = kSpecEnvironment) const uint environmentOn = 0u;
 // How the material is textured (kTexture*), and for per-fragment mapping, onto which proxy.
 layout(constant_id = kSpecTexture) const uint textureMode = kTextureNone;
 layout(constant_id = kSpecProxy) const uint proxyKind = 0u;
-// 1 when some light casts shadows: the shadow-map test is compiled in (shadow.glsl).
-layout(constant_id = kSpecShadows) const uint shadowsOn = 0u;
+// Which lights cast shadows (config.h kSpecShadows): the shadow-map test (shadow.glsl) is
+// compiled in for those only.
+layout(constant_id = kSpecShadows) const uint shadowLights = 0u;
+bool castsShadows(uint i) {
+  return i < 31u ? ((shadowLights >> i) & 1u) != 0u : (shadowLights & kShadowLightsBeyond) != 0u;
+}
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
 // An image environment's equirectangular image (environment.h); a 1×1 texture otherwise.
@@ -45,7 +49,7 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 #define SL_SPECULAR_MODEL(m) specularModel
 #define SL_NAIVE naiveFlags
 #define SL_LIGHTS_ARGS
-#define SL_SHADOW(i, p, n, l, ndotl, d) (shadowsOn != 0u ? shadowVisibility(i, p, n, ndotl) : 1.0)
+#define SL_SHADOW(i, p, n, l, ndotl, d) (castsShadows(i) ? shadowVisibility(i, p, n, ndotl) : 1.0)
 #include "shadelab/shadow.glsl"
 #define SL_ENVIRONMENT frame.environment
 #define SL_ENVIRONMENT_ON(m) (environmentOn != 0u)

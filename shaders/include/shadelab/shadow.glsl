@@ -2,7 +2,8 @@
 #define SHADELAB_SHADOW_GLSL
 // Shadow-map lookups (GLSL only; the exact reference casts shadow rays instead). Included by
 // frame.glsl before the reflection model, which calls shadowVisibility through SL_SHADOW only in
-// pipelines specialised with shadowsOn = 1: a scene without shadows has none of this code.
+// pipelines specialised for the lights that cast shadows (frame.glsl castsShadows): a scene
+// without shadows, and every light without them, has none of this code.
 //
 // Each view's map stores distance·axis.w (gpu_types.h, GpuShadowView), written by shadow.frag.
 // A point is lit by a tap when its own distance, less the bias, is no farther than the stored

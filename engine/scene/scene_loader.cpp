@@ -362,12 +362,11 @@ constexpr std::string_view kObjectFields[] = {"name",     "mesh",  "material", "
 constexpr std::string_view kAmbientLightFields[] = {"name", "type", "ambient"};
 constexpr std::string_view kDirectionalLightFields[] = {
     "name", "type", "ambient", "diffuse", "specular", "direction", "shadows"};
-constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambient",
-                                                  "diffuse",  "specular", "position",
-                                                  "attenuation", "shadows"};
-constexpr std::string_view kSpotLightFields[] = {
-    "name",      "type",        "ambient", "diffuse",  "specular", "position",
-    "direction", "attenuation", "cutoff",  "exponent", "shadows"};
+constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambient",     "diffuse",
+                                                  "specular", "position", "attenuation", "shadows"};
+constexpr std::string_view kSpotLightFields[] = {"name",     "type",     "ambient",   "diffuse",
+                                                 "specular", "position", "direction", "attenuation",
+                                                 "cutoff",   "exponent", "shadows"};
 constexpr std::string_view kShadowFields[] = {"resolution", "bias", "slope_bias", "pcf",
                                               "normal_offset"};
 // Meshes: each type reads its own subset of these.

@@ -25,6 +25,8 @@ find_package(PkgConfig REQUIRED)
 # OpenImageIO's CMake config on Debian 12 points at a missing OpenCV include directory
 # (../shared/LAVAPIPE.md), so it is linked through pkg-config instead.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# PNG files are compressed with libdeflate (engine/image/png_encoder.h); Debian ships libdeflate.pc.
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)

@@ -9,3 +9,8 @@ target_link_libraries(batch_throughput PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(batch_throughput PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>"
                                                     SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(batch_throughput shadelab)
+
+# PNG encoding of one frame: OpenImageIO (libpng + zlib) as image_io.cpp used it, against our
+# libdeflate encoder (engine/image/png_encoder.h), per level and row filter.
+add_executable(png_encode png_encode.cpp)
+target_link_libraries(png_encode PRIVATE shadelab_image PkgConfig::OIIO)

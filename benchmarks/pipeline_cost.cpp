@@ -2,8 +2,11 @@
 // drawing the same mesh in the same run (../shared/LAVAPIPE.md explains why ratios, not times).
 // Default: 1280×720, UV spheres of 32×16, 128×64 and 512×256, 8 point lights, RGBA32F target.
 //   bench_pipelines [--size WxH] [--lights N] [--frames N] [--rgba8] [--mesh SEGxRINGS]
+//                   [--only NAME,...]   (e.g. --only constant,phong: the others are not drawn;
+//                                        their columns print 0)
 // Prints, per mesh: median GPU time (timestamps) per pipeline over N frames after 3 warm-up
-// frames, and the ratio to the constant-colour floor.
+// frames, the configurations interleaved frame by frame, and the ratio to the constant-colour
+// floor.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -55,6 +58,7 @@ double median(std::vector<double> v) {
 int main(int argc, char **argv) {
   std::uint32_t width = 1280, height = 720;
   int lights = 8, frames = 30;
+  std::string only; // comma-separated configuration names; empty: all
   ColorFormat format = ColorFormat::Float32;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> meshes = {{32, 16}, {128, 64}, {512, 256}};
   for (int i = 1; i < argc; ++i) {
@@ -64,6 +68,8 @@ int main(int argc, char **argv) {
       lights = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
       frames = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
     else if (!std::strcmp(argv[i], "--rgba8"))
       format = ColorFormat::Srgb8;
     else if (!std::strcmp(argv[i], "--mesh") && i + 1 < argc) {
@@ -72,7 +78,7 @@ int main(int argc, char **argv) {
       meshes = {{seg, rings}};
     } else {
       std::fprintf(stderr, "usage: bench_pipelines [--size WxH] [--lights N] [--frames N] "
-                           "[--rgba8] [--mesh SEGxRINGS]\n");
+                           "[--rgba8] [--mesh SEGxRINGS] [--only NAME,...]\n");
       return 2;
     }
   }
@@ -96,22 +102,32 @@ int main(int argc, char **argv) {
   for (auto [seg, rings] : meshes) {
     Scene scene = sphereScene(seg, rings, lights);
     GpuScene gpuScene = uploadScene(*renderer, scene);
-    // phong+fx: the same frame with the environment code compiled in and unused (weights 0), the
-    // cost the on-demand variants avoid.
-    double ms[5];
-    const FrameOptions options[5] = {
+    // phong+fx: the same frame with the environment and shadow code
+    // compiled in and unused, the cost the on-demand variants avoid.
+    constexpr int kConfigs = 5;
+    const FrameOptions options[kConfigs] = {
         {.constantColor = true, .readback = false},
         {.shading = ShadingMethod::Flat, .readback = false},
         {.shading = ShadingMethod::Gouraud, .readback = false},
         {.shading = ShadingMethod::Phong, .readback = false},
         {.shading = ShadingMethod::Phong, .readback = false, .compileAllEffects = true}};
-    for (int k = 0; k < 5; ++k) {
-      for (int w = 0; w < 3; ++w) renderFrame(*renderer, gpuScene, scene, target, options[k]);
-      std::vector<double> t;
-      for (int f = 0; f < frames; ++f)
-        t.push_back(renderFrame(*renderer, gpuScene, scene, target, options[k]).gpuMs);
-      ms[k] = median(t);
-    }
+    // Interleaved, one frame of each configuration in turn, so that the machine's drift (other
+    // jobs, frequency changes) hits them alike and the ratios hold within the run.
+    const char *names[kConfigs] = {"constant", "flat", "gouraud", "phong", "phong+fx"};
+    bool on[kConfigs];
+    for (int k = 0; k < kConfigs; ++k)
+      on[k] = only.empty() ||
+              ("," + only + ",").find(std::string(",") + names[k] + ",") != std::string::npos;
+    for (int w = 0; w < 3; ++w)
+      for (int k = 0; k < kConfigs; ++k)
+        if (on[k]) renderFrame(*renderer, gpuScene, scene, target, options[k]);
+    std::vector<double> t[kConfigs];
+    for (int f = 0; f < frames; ++f)
+      for (int k = 0; k < kConfigs; ++k)
+        if (on[k])
+          t[k].push_back(renderFrame(*renderer, gpuScene, scene, target, options[k]).gpuMs);
+    double ms[kConfigs];
+    for (int k = 0; k < kConfigs; ++k) ms[k] = on[k] ? median(t[k]) : 0.0;
     std::printf("%4ux%-5u %9llu %9.2f %9.2f %9.2f %9.2f %9.2f   %7.2f %7.2f %7.2f %8.2f\n", seg,
                 rings, (unsigned long long)gpuScene.triangleCount, ms[0], ms[1], ms[2], ms[3],
                 ms[4], ms[1] / ms[0], ms[2] / ms[0], ms[3] / ms[0], ms[4] / ms[3]);

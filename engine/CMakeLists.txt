@@ -31,10 +31,16 @@ add_library(shadelab_reference STATIC
   reference/exact_reference.cpp)
 target_link_libraries(shadelab_reference PUBLIC shadelab_scene Threads::Threads)
 
+# 8-bit PNGs go through our own encoder on libdeflate (image/png_encoder.h says why); every
+# other format through OpenImageIO.
 add_library(shadelab_image STATIC
   image/image_io.cpp
-  image/metrics.cpp)
-target_link_libraries(shadelab_image PUBLIC shadelab_scene PRIVATE PkgConfig::OIIO)
+  image/metrics.cpp
+  image/png_encoder.cpp)
+target_link_libraries(shadelab_image PUBLIC shadelab_scene PRIVATE PkgConfig::OIIO PkgConfig::DEFLATE)
+# The row filters vectorise at -O3: GCC 12's -O2 ("very cheap") cost model rejects their loops.
+set_source_files_properties(image/png_encoder.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 
 add_library(shadelab_gpu STATIC
   gpu/buffer.cpp

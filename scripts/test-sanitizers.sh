@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test subset that CI also runs under AddressSanitizer and UndefinedBehaviorSanitizer: the CPU
 # code (scene loader and writer, meshes, mappings, texture sampling, cube faces, glTF import,
-# metrics, both references)
+# metrics, the PNG encoder, both references)
 # and the hard-case checker with its randomized scenes on lavapipe. Run from the repository root
 # after scripts/install-deps.sh.
 # Leak checking is off: the Vulkan loader and Mesa keep allocations until exit by design, and
@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 targets=(test_scene_loader test_primitives test_metrics test_raster_reference test_exact_reference
          test_hard_cases test_mapping test_texture test_texture_image test_gltf test_scene_writer
-         test_cube_environment)
+         test_cube_environment test_png_encoder)
 cmake -S . -B build-asan -G Ninja -DSHADELAB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-asan --target shadelab "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

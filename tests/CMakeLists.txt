@@ -25,4 +25,5 @@ shadelab_test(test_texture_image LIBS shadelab_scene PkgConfig::OIIO SOURCES tes
 shadelab_test(test_gltf LIBS shadelab_scene SOURCES test_gltf.cpp)
 shadelab_test(test_scene_writer LIBS shadelab_image SOURCES test_scene_writer.cpp)
 shadelab_test(test_cube_environment LIBS shadelab_image SOURCES test_cube_environment.cpp)
+shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gpu.cmake)

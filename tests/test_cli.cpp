@@ -86,7 +86,8 @@ TEST_F(Cli, ExplainListsTheShadowPassOnlyWhenALightCastsShadows) {
   EXPECT_NE(r.output.find("shadows: 1 light(s), 1 map view(s)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("  shadow (depth only: 1 view(s) of 1024×1024"), std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("phong a1 d1 p0 s0 phong shadows"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("phong a1 d1 p0 s0 phong alpha16 shadows"), std::string::npos)
+      << r.output;
   r = shadelab("render " + scene("default.json") + " --size 64x48 --explain -o " +
                (dir / "d.png").string());
   ASSERT_EQ(r.status, 0) << r.output;

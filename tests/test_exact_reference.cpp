@@ -16,6 +16,7 @@
 
 #include "reference/exact_reference.h"
 #include "reference/raster_reference.h"
+#include "shading/lighting.h"
 #include "scene/scene_loader.h"
 #include "scene/transform.h"
 #include "shading/pack.h"
@@ -713,6 +714,33 @@ TEST(ExactReference, OptionsOverrideSizeAndReportTime) {
   EXPECT_EQ(result.image.pixels.size(), 600u);
   EXPECT_GT(result.seconds, 0.0);
   EXPECT_EQ(result.image.at(0, 0), glm::vec4(scene.output.background, 0.0f));
+}
+
+// The shaders raise an integer α by repeated squaring (lighting.h powInteger) instead of pow;
+// compiledShininess says which α take that path.
+TEST(SpecularPower, IntegerShininessIsRepeatedSquaringWithinFewUlps) {
+  using shading::compiledShininess, shading::powInteger;
+  EXPECT_EQ(compiledShininess(0.0f), 0u);
+  EXPECT_EQ(compiledShininess(32.0f), 32u);
+  EXPECT_EQ(compiledShininess(255.0f), 255u);
+  EXPECT_EQ(compiledShininess(32.5f), gpu::kShininessAtRunTime);
+  EXPECT_EQ(compiledShininess(256.0f), gpu::kShininessAtRunTime);
+  EXPECT_EQ(compiledShininess(-1.0f), gpu::kShininessAtRunTime);
+  EXPECT_EQ(compiledShininess(std::nanf("")), gpu::kShininessAtRunTime);
+  double worst = 0.0;
+  for (std::uint32_t e = 0; e <= 255; ++e)
+    for (float b : {1e-3f, 0.1f, 0.5f, 0.9f, 0.99f, 0.999f, 1.0f}) {
+      const double exact = std::pow(double(b), double(e));
+      if (exact < 1e-30) continue; // below float's normal range: both flush towards 0
+      worst = std::max(worst, std::abs(double(powInteger(b, e)) - exact) / exact);
+    }
+  // ≤ 2·log2(255) + 8 roundings of 2⁻²⁴ each, with room.
+  EXPECT_LE(worst, 3e-6) << "relative error of b^e against double pow";
+  // The model's guards still hold on the compiled path: base ≤ 0 gives 0, α = 0 gives 1.
+  EXPECT_EQ(shading::specularPower(-0.5f, 8.0f, 8u), 0.0f);
+  EXPECT_EQ(shading::specularPower(0.0f, 0.0f, 0u), 0.0f);
+  EXPECT_EQ(shading::specularPower(0.3f, 0.0f, 0u), 1.0f);
+  EXPECT_EQ(shading::specularPower(1.5f, 40.0f, 40u), 1.0f);
 }
 
 } // namespace

@@ -72,16 +72,17 @@ TEST_P(FeatureMatrix, ExactlyTheExpectedPassesAndVariants) {
   EXPECT_EQ(created, c.pipelines);
 }
 
-const std::string kPhong = "phong a1 d1 p0 s0 phong";
+const std::string kPhong = "phong a1 d1 p0 s0 phong alpha32";
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, FeatureMatrix,
     ::testing::Values(
         MatrixCase{"phong", [](Scene &) {}, {kMain, kReadback}, {kPhong}},
-        MatrixCase{"one_flat_object",
-                   [](Scene &s) { s.objects[1].shading = ShadingMethod::Flat; },
-                   {kFlat, kMain, kReadback},
-                   {kPhong, "flat a1 d1 p0 s0 phong", "flat-faces a1 d1 p0 s0 phong"}},
+        MatrixCase{
+            "one_flat_object",
+            [](Scene &s) { s.objects[1].shading = ShadingMethod::Flat; },
+            {kFlat, kMain, kReadback},
+            {kPhong, "flat a1 d1 p0 s0 phong alpha32", "flat-faces a1 d1 p0 s0 phong alpha32"}},
         MatrixCase{"environment_mirror",
                    [](Scene &s) {
                      s.environment.enabled = true;
@@ -105,7 +106,15 @@ INSTANTIATE_TEST_SUITE_P(
               s.lights.push_back(point);
             },
             {"shadow (depth only: 6 view(s) of 256×256, every object in each)", kMain, kReadback},
-            {"shadow (depth only)", "phong a1 d1 p1 s0 phong shadows"}},
+            {"shadow (depth only)", "phong a1 d1 p1 s0 phong alpha32 shadows"}},
+        // An integer α is compiled in (alpha32 above); any other α is raised with pow at run
+        // time, in a variant without it.
+        MatrixCase{"fractional_shininess",
+                   [](Scene &s) {
+                     for (Material &m : s.materials) m.shininess = 32.5f;
+                   },
+                   {kMain, kReadback},
+                   {"phong a1 d1 p0 s0 phong"}},
         MatrixCase{"msaa4",
                    [](Scene &s) { s.output.samples = 4; },
                    {"main (graphics, 4 samples, resolved at the end)", kReadback},

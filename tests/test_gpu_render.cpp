@@ -519,6 +519,33 @@ TEST_F(GpuTest, FlatPassIsRecordedOnlyWhenAnObjectIsFlat) {
   destroyGpuScene(renderer, gpuScene);
 }
 
+// An integer α is compiled into the pipeline and raised by repeated squaring (lighting.h
+// powInteger); the viewer's run-time pow gives the same image to float rounding, and both match
+// the reference. α = 200 makes a sharp highlight, where the two would part first.
+TEST_F(GpuTest, IntegerShininessCompiledInMatchesPowAtRunTime) {
+  for (float alpha : {24.0f, 200.0f}) {
+    Scene s = baseScene(96);
+    s.materials[0].shininess = alpha;
+    s.objects.push_back(sphereObject(32, 16));
+    s.lights = {ambientLight(), light("point"), light("directional")};
+    for (ShadingMethod m : kAllShadingMethods) {
+      const std::size_t before = renderer.creations.size();
+      const ImageF compiled = render(s, {.shading = m});
+      const std::string name = renderer.creations.size() > before
+                                   ? renderer.creations[before].name
+                                   : std::string("(no pipeline created)");
+      EXPECT_NE(name.find("alpha" + std::to_string(int(alpha))), std::string::npos) << name;
+      const ImageF runTime = render(s, {.shading = m, .shininessAtRunTime = true});
+      float worst = 0.0f;
+      for (std::size_t i = 0; i < compiled.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(compiled.pixels[i][c] - runTime.pixels[i][c]));
+      EXPECT_LE(worst, 2e-5f) << toString(m) << " alpha " << alpha;
+      expectMatchesReference(compiled, renderRasterReference(s, {.shading = m}), kTolerance);
+    }
+  }
+}
+
 TEST_F(GpuTest, EditingALightNeverCreatesAPipelineChangingTheCountDoes) {
   Scene s = baseScene(32);
   s.objects.push_back(sphereObject(8, 4));

@@ -56,11 +56,11 @@ TEST(Layout, CxxStructsMatchGlslangReflection) {
   EXPECT_EQ(offset("frame.lights[0].ambient"), lights + long(offsetof(GpuLight, ambient)));
   EXPECT_EQ(offset("frame.lights[0].diffuse"), lights + long(offsetof(GpuLight, diffuse)));
   EXPECT_EQ(offset("frame.lights[0].specular"), lights + long(offsetof(GpuLight, specular)));
-  EXPECT_EQ(offset("frame.lights[0].attenuation"), lights + long(offsetof(GpuLight, attenuation)));
+  EXPECT_EQ(offset("frame.lights[0].shadow"), lights + long(offsetof(GpuLight, shadow)));
   EXPECT_EQ(offset("frame.lights[1].position"), lights + long(sizeof(GpuLight)));
-  const std::string last = "frame.lights[" + std::to_string(kMaxLights - 1) + "].attenuation";
+  const std::string last = "frame.lights[" + std::to_string(kMaxLights - 1) + "].shadow";
   EXPECT_EQ(offset(last),
-            lights + long((kMaxLights - 1) * sizeof(GpuLight) + offsetof(GpuLight, attenuation)));
+            lights + long((kMaxLights - 1) * sizeof(GpuLight) + offsetof(GpuLight, shadow)));
 
   EXPECT_EQ(offset("objects[0].model"), long(offsetof(GpuObject, model)));
   EXPECT_EQ(offset("objects[0].normalMatrix"), long(offsetof(GpuObject, normalMatrix)));

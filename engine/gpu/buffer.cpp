@@ -67,4 +67,16 @@ void uploadBuffer(const GpuContext &c, Buffer &dst, const void *data, VkDeviceSi
   destroyBuffer(c, staging);
 }
 
+VkBufferView createTexelView(const GpuContext &c, const Buffer &buffer, VkFormat format,
+                             VkDeviceSize offset, VkDeviceSize range) {
+  const VkBufferViewCreateInfo info{.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                    .buffer = buffer.buffer,
+                                    .format = format,
+                                    .offset = offset,
+                                    .range = range};
+  VkBufferView view;
+  VK_CHECK(vkCreateBufferView(c.device, &info, nullptr, &view));
+  return view;
+}
+
 } // namespace sl

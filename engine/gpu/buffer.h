@@ -22,6 +22,12 @@ enum class MemoryUse {
   HostVisible, // written or read by the CPU directly (uniforms, readback); coherent
 };
 
+// A texel view of `range` bytes of `buffer` from `offset` (a multiple of the device's
+// minTexelBufferOffsetAlignment, at most 256), for a uniform texel buffer. Destroyed with
+// vkDestroyBufferView by the owner, before the buffer.
+VkBufferView createTexelView(const GpuContext &c, const Buffer &buffer, VkFormat format,
+                             VkDeviceSize offset, VkDeviceSize range);
+
 Buffer createBuffer(const GpuContext &c, VkDeviceSize size, VkBufferUsageFlags usage,
                     MemoryUse use);
 void destroyBuffer(const GpuContext &c, Buffer &buffer);

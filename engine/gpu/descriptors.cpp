@@ -62,6 +62,17 @@ void writeBufferDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32
   vkUpdateDescriptorSets(c.device, 1, &write, 0, nullptr);
 }
 
+void writeTexelBufferDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32_t binding,
+                                VkBufferView view) {
+  const VkWriteDescriptorSet write{.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                                   .dstSet = set,
+                                   .dstBinding = binding,
+                                   .descriptorCount = 1,
+                                   .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                   .pTexelBufferView = &view};
+  vkUpdateDescriptorSets(c.device, 1, &write, 0, nullptr);
+}
+
 void writeImageDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32_t binding,
                           VkImageView view, VkSampler sampler) {
   const VkDescriptorImageInfo info{.sampler = sampler,

@@ -28,6 +28,10 @@ VkDescriptorPool createDescriptorPool(const GpuContext &c,
 VkDescriptorSet allocateDescriptorSet(const GpuContext &c, VkDescriptorPool pool,
                                       VkDescriptorSetLayout layout);
 
+// Points `binding` of `set` (a uniform texel buffer) at `view`.
+void writeTexelBufferDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32_t binding,
+                                VkBufferView view);
+
 // Points `binding` of `set` at an image in SHADER_READ_ONLY_OPTIMAL with its sampler.
 void writeImageDescriptor(const GpuContext &c, VkDescriptorSet set, std::uint32_t binding,
                           VkImageView view, VkSampler sampler);

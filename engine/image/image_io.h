@@ -1,7 +1,8 @@
 #pragma once
-// Image files through OpenImageIO; the extension picks the format. Float formats (.exr, .hdr,
-// .pfm) hold linear values exactly as computed, unclamped, RGBA with alpha = coverage. Other
-// formats (.png, .jpg, .tif, .bmp, ...) are 8-bit RGB, sRGB-encoded unless `linear`.
+// Image files through OpenImageIO, except 8-bit PNG (image/png_encoder.h); the extension picks
+// the format. Float formats (.exr, .hdr, .pfm) hold linear values exactly as computed, unclamped,
+// RGBA with alpha = coverage. Other formats (.png, .jpg, .tif, .bmp, ...) are 8-bit RGB,
+// sRGB-encoded unless `linear`.
 // Writes are atomic: a temporary file beside the output, renamed when complete, so a failure
 // never leaves a partial or half-written file.
 #include <cstdint>
@@ -26,12 +27,10 @@ Result<void> writeImage(const std::filesystem::path &path, const ImageF &image,
                         bool linear = false);
 
 // Already-encoded 8-bit RGBA texels (e.g. read back from an RGBA8 sRGB target) -> 8-bit file (RGB).
-// pngCompression: zlib level 0 (none, fastest) … 9 for PNG outputs; −1 keeps OpenImageIO's
-// default (6). Level 1 encodes about 2.5× faster than 6 for files about 1.5× larger. At levels 0
-// and 1 (the speed-first levels) PNG rows are written unfiltered (`png:filter` PNG_FILTER_NONE)
-// instead of libpng's adaptive per-row choice: at level 1 that is another 2–2.5× faster to encode
-// for files about 3 % larger (the default scene's turntable, docs/batch.md#measured); levels 2–9
-// keep the adaptive filters, which pay off when zlib searches harder.
+// pngCompression: zlib-style level 0 (stored, fastest) … 9 for PNG outputs; −1 = the default (6).
+// PNGs are written by image/png_encoder.h (libdeflate), which states the level mapping and the
+// row filter each level uses (none at 0–1, adaptive per row at 2–9) and the measurements behind
+// them; other formats go through OpenImageIO and ignore the level.
 Result<void> writeImage8(const std::filesystem::path &path, std::uint32_t width,
                          std::uint32_t height, const std::vector<std::uint8_t> &rgba,
                          int pngCompression = -1);

@@ -328,7 +328,7 @@ void intersect(const MeshDesc &mesh, const Ray &ray, double tMax, Hit &hit) {
 }
 
 // Shadow rays: light i reaches p unless a surface lies between p (lifted off its surface) and
-// the light. Only lights that cast shadows (GpuLight.position.w > 0) are tested.
+// the light. Only lights that cast shadows (GpuLight.shadow.x > 0) are tested.
 struct ShadowRays final : ShadowOracle {
   std::vector<ExactObject> objects;
   gpud::GpuFrame frame;
@@ -336,7 +336,7 @@ struct ShadowRays final : ShadowOracle {
       : objects(std::move(o)), frame(f) {}
 
   double visibility(std::uint32_t index, dvec3 p, dvec3 n, dvec3 l, double d) const override {
-    if (frame.lights[index].position.w < 0.5) return 1.0;
+    if (frame.lights[index].shadow.x < 0.5) return 1.0;
     return blocked(p, n, l, d) ? 0.0 : 1.0;
   }
 
@@ -383,7 +383,7 @@ struct ShadowBand {
                         count = f.lightCounts.y + f.lightCounts.z + f.lightCounts.w;
     for (std::uint32_t i = first; i < first + count; ++i) {
       const gpud::GpuLight &light = f.lights[i];
-      if (light.position.w < 0.5) continue;
+      if (light.shadow.x < 0.5) continue;
       const bool directional = i < first + f.lightCounts.y;
       auto toLight = [&](dvec3 q, double &d) {
         if (directional) {
@@ -399,7 +399,7 @@ struct ShadowBand {
       const double ndotl = glm::dot(n, l);
       if (ndotl <= 1e-6) continue; // unlit by it anyway: no shadow edge to see
       const bool lit = !rays.blocked(p, n, l, d);
-      const double w = texels * texelSize(std::uint32_t(light.position.w) - 1, p);
+      const double w = texels * texelSize(std::uint32_t(light.shadow.x) - 1, p);
       const dvec3 t1 =
           glm::normalize(glm::cross(l, std::abs(l.y) < 0.9 ? dvec3(0, 1, 0) : dvec3(1, 0, 0)));
       const dvec3 t2 = glm::cross(l, t1);

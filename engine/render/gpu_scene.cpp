@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 #include <map>
@@ -176,13 +177,20 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   s.faceColors = createBuffer(c, atLeast16(faces.size() * sizeof(glm::vec4)),
                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
-  s.frame = createBuffer(c, sizeof(gpu::GpuFrame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                         MemoryUse::HostVisible);
+  s.frame =
+      createBuffer(c, sizeof(gpu::GpuFrame),
+                   VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                   MemoryUse::HostVisible);
+  // The light array again, as RGBA32F texels: the shaders read lights through this view
+  // (frame.glsl lightAt). The array starts 256 bytes in, Vulkan's largest texel-view alignment.
+  s.lightTexels = createTexelView(c, s.frame, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                  offsetof(gpu::GpuFrame, lights), sizeof(gpu::GpuFrame::lights));
 
   s.descriptorPool = createDescriptorPool(c, descriptorBindings(), 1);
   s.descriptorSet = allocateDescriptorSet(c, s.descriptorPool, r.setLayout);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                         s.frame);
+  writeTexelBufferDescriptor(c, s.descriptorSet, gpu::kBindingLightTexels, s.lightTexels);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingObjects, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                         s.objects);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFaces, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -226,6 +234,7 @@ void destroyGpuScene(const Renderer &r, GpuScene &s) {
   for (VkSampler sampler : s.samplers) vkDestroySampler(c.device, sampler, nullptr);
   for (Image &image : s.textures) destroyImage(c, image);
   for (VkImageView view : s.shadowLayerViews) vkDestroyImageView(c.device, view, nullptr);
+  if (s.lightTexels) vkDestroyBufferView(c.device, s.lightTexels, nullptr);
   destroyImage(c, s.shadowMap);
   for (Buffer *b :
        {&s.vertices, &s.indices, &s.faces, &s.faceColors, &s.objects, &s.frame, &s.shadowViews})

@@ -38,10 +38,11 @@ struct DrawItem {
 struct GpuScene {
   Buffer vertices;
   Buffer indices;
-  Buffer faces;      // GpuFace per triangle of every object
-  Buffer faceColors; // vec4 per triangle, written by the flat pass
-  Buffer objects;    // GpuObject per object
-  Buffer frame;      // GpuFrame, host-visible
+  Buffer faces;                              // GpuFace per triangle of every object
+  Buffer faceColors;                         // vec4 per triangle, written by the flat pass
+  Buffer objects;                            // GpuObject per object
+  Buffer frame;                              // GpuFrame, host-visible
+  VkBufferView lightTexels = VK_NULL_HANDLE; // frame's light array as RGBA32F texels
   VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
   VkDescriptorSet descriptorSet = VK_NULL_HANDLE;
   // Textures: each scene image used, uploaded once per mip need (trilinear materials get a mip

@@ -4,6 +4,7 @@
 
 #include "gpu/commands.h"
 #include "gpu/image.h"
+#include "shading/lighting.h"
 
 namespace sl {
 
@@ -31,7 +32,10 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
           // Compiled in everywhere, every light tested at run time: the benchmarks' alternative.
           .shadowLights = kind == PipelineKind::Constant ? 0u
                           : o.compileAllEffects          ? ~0u
-                                                         : s.shadowLayout.lightMask};
+                                                         : s.shadowLayout.lightMask,
+          .shininess = kind == PipelineKind::Constant || o.shininessAtRunTime
+                           ? gpu::kShininessAtRunTime
+                           : shading::compiledShininess(d.material.ambient.w)};
 }
 
 // Every object's depth from each shadow view, into that view's layer of the shadow-map array.

@@ -24,6 +24,9 @@ struct FrameOptions {
   // run-time branch.
   bool compileAllEffects = false;
   std::uint32_t naive = 0; // gpu::kNaive* bits: negative controls for the checker's tests
+  // Raise every material's α with pow at run time instead of compiling an integer α into the
+  // pipeline: the viewer, where dragging α must not create a pipeline per value.
+  bool shininessAtRunTime = false;
 };
 
 struct FrameTiming {

@@ -33,7 +33,8 @@ std::vector<DescriptorBinding> descriptorBindings() {
            VK_SHADER_STAGE_VERTEX_BIT},
           {std::uint32_t(gpu::kBindingEnvironment), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, all},
           {std::uint32_t(gpu::kBindingShadows), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
-          {std::uint32_t(gpu::kBindingShadowMaps), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, all}};
+          {std::uint32_t(gpu::kBindingShadowMaps), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, all},
+          {std::uint32_t(gpu::kBindingLightTexels), VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, all}};
 }
 
 std::vector<DescriptorBinding> textureBindings() {
@@ -53,16 +54,18 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecEnvironment), k.environment ? 1u : 0u},
           {std::uint32_t(gpu::kSpecTexture), k.texture},
           {std::uint32_t(gpu::kSpecProxy), k.proxy},
-          {std::uint32_t(gpu::kSpecShadows), k.shadowLights}};
+          {std::uint32_t(gpu::kSpecShadows), k.shadowLights},
+          {std::uint32_t(gpu::kSpecShininess), k.shininess}};
 }
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
   constexpr const char *proxies[] = {"plane", "cylinder", "sphere", "box"};
   if (k.kind == PipelineKind::Shadow) return "shadow (depth only)";
   return fmt::format(
-      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
+      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
       k.lights.directional, k.lights.point, k.lights.spot,
       k.specular == SpecularModel::Blinn ? "blinn" : "phong",
+      k.shininess != gpu::kShininessAtRunTime ? fmt::format(" alpha{}", k.shininess) : "",
       k.naive ? fmt::format(" naive{}", k.naive) : "",
       k.samples > 1 ? fmt::format(" msaa{}", k.samples) : "", k.environment ? " environment" : "",
       k.texture == gpu::kTextureMesh    ? " textured"

@@ -47,11 +47,14 @@ struct PipelineVariantKey {
   // Which lights (by index in the GPU's light array) cast shadows: kSpecShadows, 0 = no shadow
   // code (gpu::kShadowLightsBeyond: some light at index ≥ 31 does, tested at run time).
   std::uint32_t shadowLights = 0;
+  // kSpecShininess: the material's α when an integer in [0, 255] (lighting.h compiledShininess),
+  // gpu::kShininessAtRunTime for pow at run time.
+  std::uint32_t shininess = gpu::kShininessAtRunTime;
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
                         k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples, k.environment,
-                        k.texture, k.proxy, k.shadowLights);
+                        k.texture, k.proxy, k.shadowLights, k.shininess);
     };
     return t(*this) < t(o);
   }

@@ -50,6 +50,8 @@ inline glm::dvec3 sampleEnvironmentImage(const CpuTexture *image, glm::dvec2 uv)
 #define SL_NUM_SPOT frame.gpu.lightCounts.w
 #define SL_AMBIENT_SUM vec3(frame.gpu.ambientSum)
 #define SL_SPECULAR_MODEL(m) uint(m.diffuse.w)
+// The float reference raises α as the GPU's pipelines do; the exact one always calls pow.
+#define SL_SHININESS(m) compiledShininess(m.ambient.w)
 #define SL_NAIVE 0u // the CPU reference is always the guarded model
 #define SL_LIGHTS_ARGS , frame
 #define SL_SHADOW(i, p, n, l, ndotl, d)                                                            \
@@ -67,8 +69,8 @@ namespace sl::shading {
 using namespace sl::gpu;
 using real = float;
 using ShadingFrame = ShadingFrameOf<GpuFrame>;
-using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow, glm::reflect,
-    glm::refract, std::sqrt;
+using glm::clamp, glm::dot, glm::floor, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow,
+    glm::reflect, glm::refract, std::sqrt;
 inline real atan(real y, real x) { return std::atan2(y, x); } // GLSL's two-argument atan
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
@@ -78,12 +80,14 @@ inline real atan(real y, real x) { return std::atan2(y, x); } // GLSL's two-argu
 #undef SHADELAB_LIGHTING_H
 #undef SHADELAB_SURFACE_H
 #undef SHADELAB_ENVIRONMENT_H
+#undef SL_SHININESS
+#define SL_SHININESS(m) kShininessAtRunTime
 namespace sl::shadingd {
 using namespace sl::gpud;
 using real = double;
 using ShadingFrame = ShadingFrameOf<GpuFrame>; // the exact reference has no image environments
-using glm::clamp, glm::dot, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow, glm::reflect,
-    glm::refract, std::sqrt;
+using glm::clamp, glm::dot, glm::floor, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow,
+    glm::reflect, glm::refract, std::sqrt;
 inline real atan(real y, real x) { return std::atan2(y, x); }
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
@@ -99,6 +103,7 @@ inline real atan(real y, real x) { return std::atan2(y, x); }
 #undef SL_NUM_SPOT
 #undef SL_AMBIENT_SUM
 #undef SL_SPECULAR_MODEL
+#undef SL_SHININESS
 #undef SL_NAIVE
 #undef SL_LIGHTS_ARGS
 #undef SL_SHADOW

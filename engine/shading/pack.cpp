@@ -30,7 +30,7 @@ LightCounts countLights(const Scene &scene) {
 
 gpu::GpuLight packLight(const Light &light) {
   gpu::GpuLight g{};
-  g.position = glm::vec4(light.position, 0.0f);
+  g.position = glm::vec4(light.position, light.attenuation.x);
   // cos(cutoff) in .w. A cutoff of 180° must admit every direction, including spotDot = −1 − ε
   // from rounding, so it is stored below −1.
   const float cosCutoff = light.cutoffDegrees >= 180.0f
@@ -38,9 +38,8 @@ gpu::GpuLight packLight(const Light &light) {
                               : float(std::cos(double(light.cutoffDegrees) * M_PI / 180.0));
   g.direction = glm::vec4(light.direction, cosCutoff);
   g.ambient = glm::vec4(light.ambient, light.exponent);
-  g.diffuse = glm::vec4(light.diffuse, 0.0f);
-  g.specular = glm::vec4(light.specular, 0.0f);
-  g.attenuation = glm::vec4(light.attenuation, 0.0f);
+  g.diffuse = glm::vec4(light.diffuse, light.attenuation.y);
+  g.specular = glm::vec4(light.specular, light.attenuation.z);
   return g;
 }
 
@@ -81,7 +80,7 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   for (std::uint32_t index : packedLightOrder(scene)) {
     if (next >= gpu::kMaxLights) break;
     f.lights[next] = packLight(scene.lights[index]);
-    f.lights[next].position.w = float(shadows.firstView[next] + 1);
+    f.lights[next].shadow.x = float(shadows.firstView[next] + 1);
     ++next;
   }
   return f;
@@ -100,8 +99,7 @@ std::vector<std::uint32_t> packedLightOrder(const Scene &scene) {
 namespace {
 glm::dvec4 d(glm::vec4 v) { return glm::dvec4(v); }
 gpud::GpuLight toDouble(const gpu::GpuLight &l) {
-  return {d(l.position), d(l.direction), d(l.ambient),
-          d(l.diffuse),  d(l.specular),  d(l.attenuation)};
+  return {d(l.position), d(l.direction), d(l.ambient), d(l.diffuse), d(l.specular), d(l.shadow)};
 }
 } // namespace
 

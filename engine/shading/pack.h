@@ -35,7 +35,7 @@ std::array<glm::vec4, 2> packUvTransform(const TextureRef &texture);
 std::vector<std::uint32_t> packedLightOrder(const Scene &scene);
 
 // The frame block: camera, eye and every light, sorted by type (stable within a type). Lights
-// that cast shadows get their first shadow view (shadow_views.h) in position.w.
+// that cast shadows get their first shadow view (shadow_views.h) in shadow.x.
 // The scene must have at most gpu::kMaxLights lights (the loader enforces it).
 gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj);
 

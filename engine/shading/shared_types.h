@@ -39,7 +39,16 @@ namespace sl::gpu {
 // std140/std430 layouts as glslang computes them (tests/test_layout.cpp compares with its
 // reflection). Every member is a vec4, uvec4 or mat4, so C++ adds no padding.
 static_assert(sizeof(GpuLight) == 96);
-static_assert(offsetof(GpuLight, attenuation) == 80);
+static_assert(offsetof(GpuLight, shadow) == 80);
+// Shaders fetch a light's vec4s as texels kLightTexel* of kLightTexels (frame.glsl lightAt).
+static_assert(sizeof(GpuLight) == kLightTexels * sizeof(vec4));
+static_assert(offsetof(GpuLight, position) == kLightTexelPosition * sizeof(vec4));
+static_assert(offsetof(GpuLight, direction) == kLightTexelDirection * sizeof(vec4));
+static_assert(offsetof(GpuLight, ambient) == kLightTexelAmbient * sizeof(vec4));
+static_assert(offsetof(GpuLight, diffuse) == kLightTexelDiffuse * sizeof(vec4));
+static_assert(offsetof(GpuLight, specular) == kLightTexelSpecular * sizeof(vec4));
+static_assert(offsetof(GpuLight, shadow) == kLightTexelShadow * sizeof(vec4));
+static_assert(offsetof(GpuFrame, lights) % 256 == 0); // any device's texel-view alignment
 static_assert(sizeof(GpuMaterial) == 80);
 static_assert(sizeof(GpuEnvironment) == 48);
 static_assert(sizeof(GpuObject) == 240);
@@ -53,7 +62,7 @@ static_assert(offsetof(GpuShadowView, params) == 96);
 static_assert(offsetof(GpuFrame, lightCounts) == 96);
 static_assert(offsetof(GpuFrame, environment) == 112);
 static_assert(offsetof(GpuFrame, invViewProj) == 160);
-static_assert(offsetof(GpuFrame, lights) == 224);
-static_assert(sizeof(GpuFrame) == 224 + 96 * kMaxLights);
+static_assert(offsetof(GpuFrame, lights) == 256);
+static_assert(sizeof(GpuFrame) == 256 + 96 * kMaxLights);
 static_assert(sizeof(GpuFrame) <= 65536, "must fit lavapipe's maxUniformBufferRange");
 } // namespace sl::gpu

@@ -314,7 +314,8 @@ Result<void> writeSplitScreenshot(Viewer &v, const Scene &scene, const fs::path 
     OffscreenTarget t = createOffscreenTarget(v.context, third, ColorFormat::Float32,
                                               std::uint32_t(v.target.samples));
     for (std::uint32_t i = 0; i < 3; ++i) {
-      renderFrame(v.renderer, v.gpuScene, scene, t, {.shading = kAllShadingMethods[i]});
+      renderFrame(v.renderer, v.gpuScene, scene, t,
+                  {.shading = kAllShadingMethods[i], .shininessAtRunTime = true});
       const ImageF part = readbackImage(t);
       for (std::uint32_t y = 0; y < height; ++y)
         for (std::uint32_t x = 0; x < third.width; ++x)
@@ -326,7 +327,7 @@ Result<void> writeSplitScreenshot(Viewer &v, const Scene &scene, const fs::path 
   std::vector<std::uint8_t> bytes(std::size_t(width) * height * 4);
   for (std::uint32_t i = 0; i < 3; ++i) {
     renderFrame(v.renderer, v.gpuScene, scene, v.splitTargets[i],
-                {.shading = kAllShadingMethods[i]});
+                {.shading = kAllShadingMethods[i], .shininessAtRunTime = true});
     v.splitInTransferSrc[i] = true;
     const std::vector<std::uint8_t> part = readbackBytes(v.splitTargets[i]);
     for (std::uint32_t y = 0; y < height; ++y)
@@ -341,7 +342,7 @@ Result<void> writeSplitScreenshot(Viewer &v, const Scene &scene, const fs::path 
 Result<void> writeScreenshot(Viewer &v, const Scene &scene, const fs::path &path) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
   if (v.split) return writeSplitScreenshot(v, scene, path);
-  const FrameOptions options{.shading = v.shading, .readback = true};
+  const FrameOptions options{.shading = v.shading, .readback = true, .shininessAtRunTime = true};
   if (isFloatImageFormat(path)) {
     OffscreenTarget t = createOffscreenTarget(v.context, v.target.extent, ColorFormat::Float32,
                                               std::uint32_t(v.target.samples));
@@ -459,13 +460,14 @@ bool drawFrame(Viewer &v) {
   FrameTiming timing;
   if (!v.split) {
     timing = renderFrame(v.renderer, v.gpuScene, scene, v.target,
-                         {.shading = v.shading, .readback = false});
+                         {.shading = v.shading, .readback = false, .shininessAtRunTime = true});
     v.targetInTransferSrc = false;
   } else {
     ensureSplitTargets(v);
     for (std::uint32_t i = 0; i < 3; ++i) {
-      const FrameTiming t = renderFrame(v.renderer, v.gpuScene, scene, v.splitTargets[i],
-                                        {.shading = kAllShadingMethods[i], .readback = false});
+      const FrameTiming t = renderFrame(
+          v.renderer, v.gpuScene, scene, v.splitTargets[i],
+          {.shading = kAllShadingMethods[i], .readback = false, .shininessAtRunTime = true});
       timing.gpuMs += t.gpuMs;
       v.splitInTransferSrc[i] = false;
     }

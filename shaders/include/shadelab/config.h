@@ -29,6 +29,19 @@ const int kBindingIndices = 5;     // storage uint[]: the index buffer, pulled b
 const int kBindingEnvironment = 6; // sampler2D: an image environment (equirectangular)
 const int kBindingShadows = 7;     // uniform GpuShadowView[kMaxShadowViews]: shadow-map views
 const int kBindingShadowMaps = 8;  // sampler2DArrayShadow: one layer per shadow view
+// samplerBuffer: GpuFrame.lights again, as RGBA32F texels, which the shaders read lights from.
+// Lavapipe (Mesa 22.3) loads every uniform-buffer value in a fragment shader lane by lane (eight
+// scalar loads and inserts per float, which were over half of Phong's instructions with 8
+// lights); a texel fetch loads a whole vec4 per lane (docs/benchmarks.md).
+const int kBindingLightTexels = 9;
+// A GpuLight is kLightTexels texels; kLightTexel* is the texel of each member.
+const int kLightTexels = 6;
+const int kLightTexelPosition = 0;
+const int kLightTexelDirection = 1;
+const int kLightTexelAmbient = 2;
+const int kLightTexelDiffuse = 3;
+const int kLightTexelSpecular = 4;
+const int kLightTexelShadow = 5;
 
 // Shadow maps (shadow.glsl, engine/render/shadow_views.h). Every view is one layer of one depth
 // array image: a directional light or a spot light of cutoff ≤ kMaxSpotShadowCutoff takes one
@@ -63,6 +76,10 @@ const int kSpecProxy = 8;   // kTextureProxy only: the proxy surface (kProxy* in
 // light at index ≥ 31 does, and those are told apart at run time. The shadow test is compiled in
 // only for the lights whose bit is set: the light loops unroll, so the others have no shadow code.
 const int kSpecShadows = 9;
+// The material's shininess α when it is an integer in [0, 255] (raised by repeated squaring,
+// lighting.h powInteger), else kShininessAtRunTime (pow with the material's α).
+const int kSpecShininess = 10;
+const uint kShininessAtRunTime = 4096u;
 const uint kShadowLightsBeyond = 0x80000000u;
 
 // Negative controls for the hard-case checker (docs/robustness.md): pipelines built with these

@@ -14,6 +14,8 @@ layout(constant_id = kSpecNumPoint) const uint numPoint = 0u;
 layout(constant_id = kSpecNumSpot) const uint numSpot = 0u;
 // The material's specular model: one model's code per pipeline, no per-pixel branch.
 layout(constant_id = kSpecSpecularModel) const uint specularModel = kSpecularPhong;
+// The material's shininess, when an integer the pipeline compiles in (lighting.h powInteger).
+layout(constant_id = kSpecShininess) const uint shininessConstant = kShininessAtRunTime;
 // Negative-control variants only (config.h kNaive*); 0 in every normal pipeline.
 layout(constant_id = kSpecNaive) const uint naiveFlags = 0u;
 // 1 when the material reflects or refracts the scene's environment (environment.h).
@@ -30,6 +32,19 @@ bool castsShadows(uint i) {
 }
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
+layout(set = 0, binding = kBindingLightTexels) uniform samplerBuffer lightTexels;
+// Member k (kLightTexel*) of light i. A member the model does not use is never fetched.
+vec4 lightTexel(uint i, int k) { return texelFetch(lightTexels, int(i) * kLightTexels + k); }
+GpuLight lightAt(uint i) {
+  GpuLight l;
+  l.position = lightTexel(i, kLightTexelPosition);
+  l.direction = lightTexel(i, kLightTexelDirection);
+  l.ambient = lightTexel(i, kLightTexelAmbient);
+  l.diffuse = lightTexel(i, kLightTexelDiffuse);
+  l.specular = lightTexel(i, kLightTexelSpecular);
+  l.shadow = lightTexel(i, kLightTexelShadow);
+  return l;
+}
 // An image environment's equirectangular image (environment.h); a 1×1 texture otherwise.
 layout(set = 0, binding = kBindingEnvironment) uniform sampler2D environmentMap;
 // The draw's material texture; a 1×1 white one when the material has none.
@@ -40,13 +55,14 @@ layout(set = 0, binding = kBindingObjects, std430) readonly buffer ObjectBlock {
 layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 
 #define SL_LIGHTS_PARAMS
-#define SL_LIGHT(i) frame.lights[i]
+#define SL_LIGHT(i) lightAt(i)
 #define SL_NUM_AMBIENT numAmbient
 #define SL_NUM_DIRECTIONAL numDirectional
 #define SL_NUM_POINT numPoint
 #define SL_NUM_SPOT numSpot
 #define SL_AMBIENT_SUM vec3(frame.ambientSum)
 #define SL_SPECULAR_MODEL(m) specularModel
+#define SL_SHININESS(m) shininessConstant
 #define SL_NAIVE naiveFlags
 #define SL_LIGHTS_ARGS
 #define SL_SHADOW(i, p, n, l, ndotl, d) (castsShadows(i) ? shadowVisibility(i, p, n, ndotl) : 1.0)

@@ -6,14 +6,16 @@
 // sizes and offsets with static_assert; tests/test_layout.cpp checks them against glslang).
 // All positions and directions are in world space unless stated.
 
+// A point light's model reads three vec4s (position, diffuse, specular): the attenuation rides in
+// their .w. Shaders fetch lights as texels of kBindingLightTexels, one per vec4 (frame.glsl).
 struct GpuLight {
-  vec4 position; // xyz: position (point, spot); w: 1 + its first shadow view (0: no shadows)
+  vec4 position; // xyz: position (point, spot); w: attenuation a of f = 1/(a + b·d + c·d²)
   vec4
       direction; // xyz: unit direction the light travels (directional, spot); w: cos(cutoff) (spot)
   vec4 ambient;  // rgb: Ia; w: spot exponent e (cos^e falloff inside the cone; 0 = none)
-  vec4 diffuse;  // rgb: Id
-  vec4 specular; // rgb: Is
-  vec4 attenuation; // xyz: a, b, c of f = 1/(a + b·d + c·d²) (point, spot); w: unused
+  vec4 diffuse;  // rgb: Id; w: attenuation b
+  vec4 specular; // rgb: Is; w: attenuation c
+  vec4 shadow;   // x: 1 + the light's first shadow view (0: no shadows); yzw: unused
 };
 
 struct GpuMaterial {
@@ -81,7 +83,10 @@ struct GpuFrame {
   vec4 ambientSum;   // rgb: Σ Ia over every light (the ambient term is ka·Σ Ia)
   uvec4 lightCounts; // ambient, directional, point, spot (shaders use specialization constants)
   GpuEnvironment environment;
-  mat4 invViewProj;            // clip -> world: the sky pass unprojects each pixel with it
+  mat4 invViewProj; // clip -> world: the sky pass unprojects each pixel with it
+  // Puts `lights` 256 bytes in: the shaders read them through a texel view (kBindingLightTexels),
+  // whose offset must be a multiple of minTexelBufferOffsetAlignment, which is at most 256.
+  vec4 reserved[2];
   GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot
 };
 

@@ -27,6 +27,8 @@
 //   SL_NUM_DIRECTIONAL, SL_NUM_POINT, SL_NUM_SPOT   light counts per type
 //   SL_SPECULAR_MODEL(m)  kSpecularPhong or kSpecularBlinn for material m (a specialization
 //                      constant in GLSL, so each pipeline holds one model's code)
+//   SL_SHININESS(m)    compiledShininess(α) of material m, compiled into the pipeline on the GPU
+//                      (kSpecShininess), or kShininessAtRunTime for pow(b, α)
 //   SL_NAIVE           kNaive* bits (config.h) of the negative-control variants; 0 in C++
 //   SL_SHADOW(i, p, n, l, ndotl, d)  the fraction of light i (array index) that reaches p, unit
 //                      normal n, from unit direction l at distance d (0: directional): the shadow
@@ -52,30 +54,56 @@ SL_FN vec3 safeNormalize(vec3 v, vec3 fallback) {
   return len2 > real(1e-20) ? v * inversesqrt(len2) : fallback;
 }
 
+// What a pipeline compiles in for shininess α (kSpecShininess): an integer α in [0, 255] itself,
+// any other α kShininessAtRunTime.
+SL_FN uint compiledShininess(real shininess) {
+  return shininess >= real(0) && shininess <= real(255) && shininess == floor(shininess)
+             ? uint(shininess)
+             : kShininessAtRunTime;
+}
+
+// b^e by repeated squaring. With e a constant the loop folds to the few multiplies e's bits need
+// (5 for e = 32), where pow's exp2(e·log2 b) costs lavapipe a quarter of Phong's lighting.
+// Within a few ulps of pow for b in (0, 1].
+SL_FN real powInteger(real b, uint e) {
+  real r = real(1);
+  for (uint k = 0u; k < 8u; ++k) {
+    if (((e >> k) & 1u) != 0u) r *= b;
+    b *= b;
+  }
+  return r;
+}
+
 // base^α for the specular term. base ≤ 0 gives 0 (no pow of a negative: NaN); α = 0 gives 1 where
 // base > 0 and 0 elsewhere (no 0^0); base is clamped to 1 so that |n| > 1 cannot overshoot.
-SL_FN real specularPower(real base, real shininess) {
+// `compiled` is compiledShininess(α), or kShininessAtRunTime.
+SL_FN real specularPower(real base, real shininess, uint compiled) {
   if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return pow(base, shininess);
   real b = min(base, real(1));
+  if (compiled != kShininessAtRunTime) return b > real(0) ? powInteger(b, compiled) : real(0);
   // min: Vulkan allows pow(b < 1, huge α) to exceed 1 by 2^(α·2⁻²¹) (1.0033 at α = 1e4).
   return b > real(0) ? min(pow(b, shininess), real(1)) : real(0);
 }
 
 // The specular factor (r·o)^α (Phong) or (n·h)^α (Blinn); 0 where the light is behind the
 // surface (n·l ≤ 0), so no highlight leaks onto the unlit side.
-SL_FN real specularFactor(uint model, real shininess, vec3 n, vec3 l, vec3 o, real ndotl,
-                          real ndoto) {
-  real base = model == kSpecularBlinn ? dot(n, safeNormalize(l + o, n))
-                                      : real(2) * ndotl * ndoto - dot(l, o);
-  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return specularPower(base, shininess);
-  return ndotl > real(0) ? specularPower(base, shininess) : real(0);
+SL_FN real specularBase(uint model, vec3 n, vec3 l, vec3 o, real ndotl, real ndoto) {
+  return model == kSpecularBlinn ? dot(n, safeNormalize(l + o, n))
+                                 : real(2) * ndotl * ndoto - dot(l, o);
+}
+
+SL_FN real specularFactor(uint model, real shininess, uint compiled, vec3 n, vec3 l, vec3 o,
+                          real ndotl, real ndoto) {
+  real base = specularBase(model, n, l, o, ndotl, ndoto);
+  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return specularPower(base, shininess, compiled);
+  return ndotl > real(0) ? specularPower(base, shininess, compiled) : real(0);
 }
 
 // f = 1/(a + b·d + c·d²), the denominator clamped away from 0 (a = b = 0 at d → 0).
 SL_FN real attenuationFactor(GpuLight light, real d) {
-  real a = light.attenuation.x;
-  real b = light.attenuation.y;
-  real c = light.attenuation.z;
+  real a = light.position.w;
+  real b = light.diffuse.w;
+  real c = light.specular.w;
   if ((SL_NAIVE & kNaiveNoDistanceClamp) != 0u) return real(1) / (a + d * (b + d * c));
   return real(1) / max(a + d * (b + d * c), kMinAttenuationDenominator);
 }
@@ -98,10 +126,10 @@ struct LightSums {
 };
 
 // Adds light `index` (its place in the light array) arriving at p from unit direction l, `d`
-// away (attenuated and cone-tested only when `local`, resp. `spot`). Lights behind the surface
-// (n·l ≤ 0) add nothing, so their attenuation, shadow and specular terms are skipped: on lavapipe a
-// branch that a whole SIMD group skips costs nothing, and about half of a closed object faces
-// away from each light.
+// away (attenuated and cone-tested only when `local`, resp. `spot`). A light behind the surface
+// (n·l ≤ 0) adds nothing: its factor f is selected to 0, with no branch. Lavapipe (Mesa 22.3)
+// runs both sides of a branch under a mask, so skipping the work would cost more than doing it;
+// only the shadow lookup keeps its branch (a GPU skips a texture fetch no lane wants).
 SL_FN LightSums addLight(LightSums s, GpuLight light, uint index, GpuMaterial m, vec3 p, vec3 n,
                          vec3 l, vec3 o, real ndoto, real d, bool local,
                          bool spot SL_LIGHTS_PARAMS) {
@@ -111,18 +139,19 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, uint index, GpuMaterial m,
     if (spot) f *= spotFactor(light, l);
     f *= SL_SHADOW(index, p, n, l, ndotl, d);
     s.diffuse += (f * max(ndotl, real(0))) * vec3(light.diffuse);
-    s.specular += (f * specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto)) *
+    s.specular += (f * specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, SL_SHININESS(m), n, l, o,
+                                      ndotl, ndoto)) *
                   vec3(light.specular);
     return s;
   }
-  if (ndotl > real(0)) {
-    real f = local ? attenuationFactor(light, d) : real(1);
-    if (spot) f *= spotFactor(light, l);
-    if (f > real(0)) f *= SL_SHADOW(index, p, n, l, ndotl, d); // no lookup outside a spot's cone
-    real spec = specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, n, l, o, ndotl, ndoto);
-    s.diffuse += (f * ndotl) * vec3(light.diffuse);
-    s.specular += (f * spec) * vec3(light.specular);
-  }
+  real f = local ? attenuationFactor(light, d) : real(1);
+  if (spot) f *= spotFactor(light, l);
+  f = ndotl > real(0) ? f : real(0);
+  if (f > real(0)) f *= SL_SHADOW(index, p, n, l, ndotl, d); // no lookup outside a spot's cone
+  real spec = specularPower(specularBase(SL_SPECULAR_MODEL(m), n, l, o, ndotl, ndoto), m.ambient.w,
+                            SL_SHININESS(m));
+  s.diffuse += (f * ndotl) * vec3(light.diffuse);
+  s.specular += (f * spec) * vec3(light.specular);
   return s;
 }
 

@@ -26,8 +26,7 @@ uint cubeFace(vec3 v) {
 }
 
 float shadowVisibility(uint lightIndex, vec3 p, vec3 n, float ndotl) {
-  GpuLight light = frame.lights[lightIndex];
-  int first = int(light.position.w) - 1;
+  int first = int(lightTexel(lightIndex, kLightTexelShadow).x) - 1;
   if (first < 0) return 1.0; // this light casts no shadows
   uint viewIndex = uint(first);
   GpuShadowView view = shadowViews[viewIndex];

@@ -18,6 +18,12 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 #include <nlohmann/json.hpp>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -346,6 +352,30 @@ TEST(WorkerPool, BoundsTheTasksInFlightAndRunsThemAll) {
   }
   EXPECT_LE(peak, 2 + 3 + 1) << "threads + queue capacity + the one being submitted";
 }
+
+#ifdef __linux__
+// The batch's encoders run at nice 19 (worker_pool.cpp); the caller's thread keeps its own.
+TEST(WorkerPool, BackgroundThreadsRunAtTheLowestPriority) {
+  const auto niceOfThisThread = [] {
+    return getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)));
+  };
+  const int caller = niceOfThisThread();
+  std::atomic<int> normal{-100}, background{-100};
+  {
+    WorkerPool pool(1, 1);
+    pool.submit([&] { normal = niceOfThisThread(); });
+    pool.wait();
+  }
+  {
+    WorkerPool pool(1, 1, WorkerPool::Priority::Background);
+    pool.submit([&] { background = niceOfThisThread(); });
+    pool.wait();
+  }
+  EXPECT_EQ(normal, caller);
+  EXPECT_EQ(background, 19);
+  EXPECT_EQ(niceOfThisThread(), caller);
+}
+#endif
 
 // The batch's PNG path: RGB straight from the readback buffer, level 1, unfiltered rows. The
 // pixels must be exactly those given, whatever the level and filter.

@@ -147,14 +147,15 @@ ColorFormat targetFormat(const fs::path &output, bool linear) {
 
 // ---- frames: copied out of the readback buffer, then encoded and written by the pool -----------
 
-// What a frame holds while it waits for an encoder: 8-bit frames as RGB, converted straight out
-// of the mapped readback buffer (the one copy of the frame the render thread makes; the PNG, JPEG,
-// ... outputs are RGB, so alpha would be dropped anyway), float frames as RGBA.
+// What a frame holds while it waits for an encoder: the texels as they are in the readback buffer
+// (the one copy the render thread makes: a memcpy, 0.6 ms at 1280×720, where converting to RGB
+// there took 1.3 ms of the render thread's time; the encoder drops the alpha), float frames as
+// RGBA floats.
 struct FramePixels {
   ColorFormat format;
   std::uint32_t width, height;
-  ImageF linear;                  // Float32 targets
-  std::vector<std::uint8_t> rgb8; // 8-bit targets: the texels as stored (sRGB or linear), no alpha
+  ImageF linear;                   // Float32 targets
+  std::vector<std::uint8_t> rgba8; // 8-bit targets: the texels as stored (sRGB or linear)
 };
 
 FramePixels copyPixels(const OffscreenTarget &t) {
@@ -162,16 +163,16 @@ FramePixels copyPixels(const OffscreenTarget &t) {
   if (t.format == ColorFormat::Float32) {
     p.linear = readbackImage(t);
   } else {
-    const std::size_t pixels = std::size_t(t.extent.width) * t.extent.height;
-    p.rgb8.resize(pixels * 3);
-    rgbaToRgb8(static_cast<const std::uint8_t *>(t.readback.mapped), pixels, p.rgb8.data());
+    const std::size_t bytes = std::size_t(t.extent.width) * t.extent.height * 4;
+    const auto *mapped = static_cast<const std::uint8_t *>(t.readback.mapped);
+    p.rgba8.assign(mapped, mapped + bytes);
   }
   return p;
 }
 
 Result<void> writeFrame(const fs::path &path, const FramePixels &p, int pngCompression) {
   if (p.format == ColorFormat::Float32) return writeImage(path, p.linear);
-  return writeImageRgb8(path, p.width, p.height, p.rgb8, pngCompression);
+  return writeImage8(path, p.width, p.height, p.rgba8, pngCompression);
 }
 
 // ---- the run -----------------------------------------------------------------------------------
@@ -434,7 +435,9 @@ BatchReport runBatch(const JobFile &file, std::span<const WorkItem> items,
       run.report.resumed ? fmt::format(", {} already complete", run.report.resumed) : ""));
   {
     const unsigned threads = options.encoderThreads;
-    WorkerPool pool(threads, 2 * std::max(threads, 1u)); // frames waiting: at most 2 per encoder
+    // Frames waiting: at most 2 per encoder. The encoders run at background priority: on
+    // lavapipe they would otherwise stall the raster threads (worker_pool.cpp).
+    WorkerPool pool(threads, 2 * std::max(threads, 1u), WorkerPool::Priority::Background);
     for (std::size_t slot = 0; slot < run.jobs.size(); ++slot) {
       JobRun &job = run.jobs[slot];
       if (job.todo.empty()) continue; // every output complete already

@@ -2,10 +2,30 @@
 
 #include <algorithm>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace sl {
 
-WorkerPool::WorkerPool(unsigned threads, std::size_t capacity)
-    : capacity_(std::max<std::size_t>(capacity, 1)) {
+namespace {
+// Nice 19 for the calling thread only (Linux threads have their own nice value). On lavapipe the
+// renderer's raster threads and the encoders share the CPU cores; at equal priority the encoders
+// preempt raster threads mid-frame and the whole frame waits for the slowest one. Measured on 2
+// cores, 120 frames at 1280×720: 0.60–0.62 of the render rate at equal priority, 0.78–0.81 at
+// nice 19 (SCHED_IDLE gave the same, 0.80–0.84, but starves the encoders outright while any
+// other process keeps the cores busy; nice 19 still gets a share). Elsewhere: no change.
+void lowerThisThreadsPriority() {
+#ifdef __linux__
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+#endif
+}
+} // namespace
+
+WorkerPool::WorkerPool(unsigned threads, std::size_t capacity, Priority priority)
+    : capacity_(std::max<std::size_t>(capacity, 1)), background_(priority == Priority::Background) {
   for (unsigned i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
 }
 
@@ -36,6 +56,7 @@ void WorkerPool::wait() {
 }
 
 void WorkerPool::work() {
+  if (background_) lowerThisThreadsPriority();
   std::unique_lock lock(mutex_);
   for (;;) {
     ready_.wait(lock, [&] { return stopping_ || !queue_.empty(); });

@@ -15,7 +15,10 @@ namespace sl {
 
 class WorkerPool {
 public:
-  WorkerPool(unsigned threads, std::size_t capacity);
+  // Background: the threads run at the lowest priority (nice 19), so that they take the CPU time
+  // the caller's other threads leave (worker_pool.cpp says why the batch wants this).
+  enum class Priority { Normal, Background };
+  WorkerPool(unsigned threads, std::size_t capacity, Priority priority = Priority::Normal);
   ~WorkerPool(); // runs every task submitted, then joins the threads
   WorkerPool(const WorkerPool &) = delete;
   WorkerPool &operator=(const WorkerPool &) = delete;
@@ -35,6 +38,7 @@ private:
   std::size_t capacity_;
   std::size_t running_ = 0;
   bool stopping_ = false;
+  bool background_ = false;
   std::vector<std::thread> threads_;
 };
 

@@ -103,8 +103,8 @@ Command addBatchCommand(CLI::App &app) {
       ->check(CLI::Range(0, 256));
   cmd->add_flag("--resume", o->resume, "skip outputs that already exist and are complete");
   cmd->add_option("--png-compression", o->pngCompression,
-                  "zlib level of PNG outputs, 0 (fastest, largest) to 9; 1 by default: encoding "
-                  "limits a batch on a CPU device (OpenImageIO's default is 6, ~2.5x slower)")
+                  "deflate level of PNG outputs, 0 (stored, largest) to 9; 1 by default: "
+                  "encoding limits a batch on a CPU device (level 6 is ~3.5x slower)")
       ->check(CLI::Range(0, 9))
       ->capture_default_str();
   cmd->add_flag("--fail-fast", o->failFast,

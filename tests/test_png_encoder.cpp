@@ -150,6 +150,34 @@ TEST(PngEncoder, EveryRowFilterDecodesExactly) {
       }
 }
 
+// RGBA given with dropAlpha: the same file, byte for byte, as encoding its RGB copy, for every
+// filter (those that look at the row above must see the RGB row, not the RGBA one).
+TEST(PngEncoder, DroppingAlphaWritesTheRgbImage) {
+  for (PngFilter filter : {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Average,
+                           PngFilter::Paeth, PngFilter::Adaptive})
+    for (const TestImage &t : testImages(4)) {
+      std::vector<std::uint8_t> rgb;
+      for (std::size_t i = 0; i < t.bytes.size(); i += 4)
+        rgb.insert(rgb.end(), t.bytes.begin() + std::ptrdiff_t(i),
+                   t.bytes.begin() + std::ptrdiff_t(i + 3));
+      const PngOptions options{.level = 6, .filter = filter};
+      Result<std::vector<std::uint8_t>> fromRgba = encodePng({.bytes = t.bytes,
+                                                              .width = t.width,
+                                                              .height = t.height,
+                                                              .channels = 4,
+                                                              .dropAlpha = true},
+                                                             options);
+      Result<std::vector<std::uint8_t>> fromRgb =
+          encodePng({.bytes = rgb, .width = t.width, .height = t.height, .channels = 3}, options);
+      ASSERT_TRUE(fromRgba.ok() && fromRgb.ok());
+      EXPECT_TRUE(*fromRgba == *fromRgb) << t.name << " " << toString(filter);
+    }
+  const std::vector<std::uint8_t> three(3 * 4 * 2, 7);
+  EXPECT_FALSE(
+      encodePng({.bytes = three, .width = 4, .height = 2, .channels = 3, .dropAlpha = true}).ok())
+      << "dropping alpha from RGB must be an error";
+}
+
 TEST(PngEncoder, RowStrideSkipsPaddingBetweenRows) {
   const TestImage t = gradient(17, 5, 3);
   const std::size_t row = 17 * 3, stride = row + 5;

@@ -55,10 +55,16 @@ Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_
 // 8-bit PNG through our encoder (libdeflate, image/png_encoder.h; on a 1280x720 frame 1.7x faster
 // than the libpng path at level 1 and about 3x at the default 6), then written whole or not at all
 // like every other output (core/atomic_file.h: temporary file beside it, renamed into place).
+// `bytes` is tightly packed RGB, or RGBA when `fromRgba` (the alpha is not written).
 Result<void> writePngAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                            std::span<const std::uint8_t> rgb, bool srgb, int pngCompression) {
+                            std::span<const std::uint8_t> bytes, bool srgb, int pngCompression,
+                            bool fromRgba = false) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
-  const PngPixels pixels{.bytes = rgb, .width = width, .height = height, .channels = 3};
+  const PngPixels pixels{.bytes = bytes,
+                         .width = width,
+                         .height = height,
+                         .channels = fromRgba ? 4 : 3,
+                         .dropAlpha = fromRgba};
   const PngOptions options{.level = pngCompression,
                            .colorSpace = srgb ? PngColorSpace::Srgb : PngColorSpace::Untagged};
   Result<std::vector<std::uint8_t>> png = encodePng(pixels, options);
@@ -135,6 +141,8 @@ Result<void> writeImage8(const fs::path &path, std::uint32_t width, std::uint32_
   if (rgba.size() != std::size_t(width) * height * 4)
     return Error{fmt::format("{}: {} bytes of RGBA for a {}x{} image", path.string(), rgba.size(),
                              width, height)};
+  if (lowerExtension(path) == ".png") // the encoder drops the alpha row by row: no RGB copy
+    return writePngAtomic(path, width, height, rgba, true, pngCompression, true);
   std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
   rgbaToRgb8(rgba.data(), std::size_t(width) * height, rgb.data());
   return writeImageRgb8(path, width, height, rgb, pngCompression);

@@ -113,6 +113,7 @@ struct Scratch {
   std::vector<Byte> compressed; // the zlib stream
   std::vector<Byte> zeros;      // the row "above" the first row
   std::vector<Byte> candidates; // kFilterTypes filtered copies of one row (Adaptive)
+  std::vector<Byte> rows[2];    // dropAlpha: this row and the one above, as RGB
 };
 
 Scratch &threadScratch() {
@@ -185,10 +186,22 @@ Result<void> checkPixels(const PngPixels &p, std::size_t rowBytes, std::size_t s
   return {};
 }
 
-// Filters every row into s.filtered, each prefixed with its filter type byte.
+// RGBA -> RGB for one row of `width` pixels.
+void dropAlphaRow(const Byte *rgba, std::uint32_t width, Byte *rgb) {
+  for (std::uint32_t x = 0; x < width; ++x, rgba += 4, rgb += 3) {
+    rgb[0] = rgba[0];
+    rgb[1] = rgba[1];
+    rgb[2] = rgba[2];
+  }
+}
+
+// Filters every row into s.filtered, each prefixed with its filter type byte. rowBytes and bpp
+// are the written image's (RGB when dropping alpha), stride the given one's.
 void filterRows(const PngPixels &p, std::size_t rowBytes, std::size_t stride, PngFilter filter,
                 Scratch &s) {
-  const std::size_t bpp = std::size_t(p.channels);
+  const std::size_t bpp = p.dropAlpha ? 3 : std::size_t(p.channels);
+  if (p.dropAlpha)
+    for (std::vector<Byte> &r : s.rows) r.resize(rowBytes);
   s.filtered.resize(std::size_t(p.height) * (1 + rowBytes));
   s.zeros.resize(rowBytes); // never written: stays zero
   if (filter == PngFilter::Adaptive) s.candidates.resize(kFilterTypes * rowBytes);
@@ -196,6 +209,11 @@ void filterRows(const PngPixels &p, std::size_t rowBytes, std::size_t stride, Pn
   const Byte *above = s.zeros.data();
   for (std::uint32_t y = 0; y < p.height; ++y, out += 1 + rowBytes) {
     const Byte *row = p.bytes.data() + std::size_t(y) * stride;
+    if (p.dropAlpha) {
+      Byte *rgb = s.rows[y & 1u].data(); // the other one still holds the row above
+      dropAlphaRow(row, p.width, rgb);
+      row = rgb;
+    }
     int type = int(filter) - int(PngFilter::None);
     if (filter == PngFilter::Adaptive) {
       std::uint64_t best = UINT64_MAX;
@@ -260,10 +278,14 @@ std::string_view toString(PngFilter filter) {
 }
 
 Result<std::vector<std::uint8_t>> encodePng(const PngPixels &pixels, const PngOptions &options) {
-  const std::size_t rowBytes =
+  const std::size_t givenRowBytes =
       std::size_t(pixels.width) * std::size_t(std::max(pixels.channels, 0));
-  const std::size_t stride = pixels.rowStride != 0 ? pixels.rowStride : rowBytes;
-  if (Result<void> ok = checkPixels(pixels, rowBytes, stride); !ok) return ok.error();
+  const std::size_t stride = pixels.rowStride != 0 ? pixels.rowStride : givenRowBytes;
+  if (Result<void> ok = checkPixels(pixels, givenRowBytes, stride); !ok) return ok.error();
+  if (pixels.dropAlpha && pixels.channels != 4)
+    return Error{fmt::format("dropping alpha needs 4 channels, not {}", pixels.channels)};
+  const int channels = pixels.dropAlpha ? 3 : pixels.channels; // as written
+  const std::size_t rowBytes = std::size_t(pixels.width) * std::size_t(channels);
 
   const int level = clampLevel(options.level);
   const PngFilter filter =
@@ -283,7 +305,7 @@ Result<std::vector<std::uint8_t>> encodePng(const PngPixels &pixels, const PngOp
   png.reserve(8 + 25 + 3 * 12 + 4 + 1 + 32 + 12 * idatChunks + compressed + 12);
   const Byte signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   png.insert(png.end(), signature, signature + 8);
-  putHeader(png, pixels.width, pixels.height, pixels.channels);
+  putHeader(png, pixels.width, pixels.height, channels);
   if (options.colorSpace == PngColorSpace::Srgb) putSrgbChunks(png);
   // One zlib stream, split only where a chunk would pass PNG's 2^31 - 1 byte limit.
   for (std::size_t at = 0; at < compressed; at += kMaxChunkLength)

@@ -44,6 +44,9 @@ struct PngPixels {
   std::uint32_t width = 0, height = 0; // both ≥ 1
   int channels = 3;                    // 3: RGB (PNG colour type 2); 4: RGBA (colour type 6)
   std::size_t rowStride = 0;           // bytes from one row to the next; 0 = width * channels
+  // RGBA given (channels 4), RGB written: each row loses its alpha on the way into the filter,
+  // so there is no whole-image RGB copy (the batch hands over frames as read back, RGBA).
+  bool dropAlpha = false;
 };
 
 struct PngOptions {

@@ -8,7 +8,7 @@ add_executable(shadelab
   shadelab/cmd_bench.cpp
   shadelab/cmd_batch.cpp
   shadelab/cmd_view.cpp)
-target_link_libraries(shadelab PRIVATE shadelab_render shadelab_reference shadelab_bench shadelab_check shadelab_batch shadelab_view CLI11::CLI11
+target_link_libraries(shadelab PRIVATE shadelab_render shadelab_reference shadelab_accuracy shadelab_check shadelab_batch shadelab_view CLI11::CLI11
                                        nlohmann_json::nlohmann_json)
 target_include_directories(shadelab PRIVATE ${PROJECT_SOURCE_DIR})
 # `shadelab view` watches the shaders it was built from for hot reload (docs/viewer.md).

@@ -1,127 +1,135 @@
-# The engine is split by concept so that CPU-only tests link no Vulkan code.
-add_library(shadelab_scene STATIC
-  core/atomic_file.cpp
-  core/log.cpp
-  scene/scene.cpp
-  scene/scene_loader.cpp
-  scene/scene_writer.cpp
-  scene/mesh.cpp
-  scene/primitives.cpp
-  scene/transform.cpp
-  scene/object_mesh.cpp
-  scene/mapping.cpp
-  scene/gltf_import.cpp
-  scene/gltf_scene.cpp
-  shading/pack.cpp
-  shading/shadow_views.cpp
-  texture/texture_image.cpp
-  texture/cube_faces.cpp
-  texture/procedural.cpp
-  texture/texture_sampler.cpp)
-target_include_directories(shadelab_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                                                 ${PROJECT_SOURCE_DIR}/shaders/include)
-# Scene loading decodes texture images (OpenImageIO) and imports glTF files (tinygltf, whose
-# own image decoder is replaced by ours so that every image goes through one path).
-find_package(TinyGLTF REQUIRED)
-target_link_libraries(shadelab_scene PUBLIC glm::glm fmt::fmt
-                                     PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO TinyGLTF::TinyGLTF)
+# One static library per folder (a "layer"), linked only downward. docs/architecture.md draws the
+# map; scripts/check_layers.py (the CTest test LayerIncludes) reads the LAYERS lists below and
+# fails on any #include that reaches a layer not below the includer, and on any cycle, so the
+# build's graph and the code's cannot drift apart.
+#
+# shadelab_layer(NAME [SOURCES ...] [LAYERS ...] [LIBS ...] [PRIVATE_LIBS ...])
+#   NAME          the folder engine/NAME; the target is shadelab_NAME
+#   LAYERS        the layers NAME may include and links (PUBLIC), each declared before it
+#   LIBS          other libraries its headers need (PUBLIC)
+#   PRIVATE_LIBS  libraries only its sources use
+# Every layer exports engine/ as its include root (`#include "scene/scene.h"`). A layer without
+# sources is an INTERFACE library.
+function(shadelab_layer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LAYERS;LIBS;PRIVATE_LIBS" ${ARGN})
+  set(target shadelab_${name})
+  list(TRANSFORM ARG_LAYERS PREPEND shadelab_ OUTPUT_VARIABLE layer_targets)
+  if(ARG_SOURCES)
+    list(TRANSFORM ARG_SOURCES PREPEND ${name}/)
+    add_library(${target} STATIC ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${target} PUBLIC ${layer_targets} ${ARG_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${target} INTERFACE ${layer_targets} ${ARG_LIBS})
+  endif()
+endfunction()
 
-add_library(shadelab_reference STATIC
-  reference/raster_reference.cpp
-  reference/exact_reference.cpp)
-target_link_libraries(shadelab_reference PUBLIC shadelab_scene Threads::Threads)
+# ---- the bottom: utilities and the GPU ABI -------------------------------------------------------
+
+shadelab_layer(core SOURCES atomic_file.cpp log.cpp srgb.cpp LIBS glm::glm fmt::fmt)
+
+# The GPU ABI: the C++ view of the structs, constants and enums that shaders/include/shadelab
+# shares with GLSL (abi/shared_types.h), and the prelude that lets those headers compile as C++.
+shadelab_layer(abi LIBS glm::glm)
+target_include_directories(shadelab_abi INTERFACE ${PROJECT_SOURCE_DIR}/shaders/include)
 
 # 8-bit PNGs go through our own encoder on libdeflate (image/png_encoder.h says why); every
-# other format through OpenImageIO.
-add_library(shadelab_image STATIC
-  image/image_io.cpp
-  image/metrics.cpp
-  image/png_encoder.cpp)
-target_link_libraries(shadelab_image PUBLIC shadelab_scene PRIVATE PkgConfig::OIIO PkgConfig::DEFLATE)
+# other format through OpenImageIO. Image metrics (RMSE, PSNR, masks) live here too.
+shadelab_layer(image SOURCES image_io.cpp metrics.cpp png_encoder.cpp LAYERS core
+               PRIVATE_LIBS PkgConfig::OIIO PkgConfig::DEFLATE)
 # The row filters vectorise at -O3: GCC 12's -O2 ("very cheap") cost model rejects their loops.
 set_source_files_properties(image/png_encoder.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 
-add_library(shadelab_gpu STATIC
-  gpu/buffer.cpp
-  gpu/commands.cpp
-  gpu/context.cpp
-  gpu/descriptors.cpp
-  gpu/image.cpp
-  gpu/offscreen_target.cpp
-  gpu/pipeline.cpp
-  gpu/pipeline_cache.cpp
-  gpu/samplers.cpp
-  gpu/shaders.cpp
-  gpu/texture.cpp
-  gpu/timestamps.cpp
-  gpu/vk_check.cpp)
-target_link_libraries(shadelab_gpu PUBLIC shadelab_scene shadelab_image Vulkan::Vulkan)
+# ---- the scene model and what is computed from it on the CPU -------------------------------------
 
-add_library(shadelab_render STATIC
-  render/features.cpp
-  render/gpu_scene.cpp
-  render/render_frame.cpp
-  render/renderer.cpp)
-target_link_libraries(shadelab_render PUBLIC shadelab_gpu shadelab_image)
+# Plain data: the scene, meshes, transforms, procedural primitives, two-stage mapping.
+shadelab_layer(scene
+  SOURCES scene.cpp mesh.cpp primitives.cpp transform.cpp object_mesh.cpp mapping.cpp
+  LAYERS core abi)
+
+# Texture images: decoding (OpenImageIO), procedural patterns, cube faces, the CPU sampler.
+shadelab_layer(texture
+  SOURCES texture_image.cpp cube_faces.cpp procedural.cpp texture_sampler.cpp
+  LAYERS scene PRIVATE_LIBS PkgConfig::OIIO)
+
+# The lighting header seen from C++, the frame packing and the shadow-map views.
+shadelab_layer(shading SOURCES pack.cpp shadow_views.cpp LAYERS texture)
+
+# Readers and writers of files: scene files, glTF models (tinygltf, whose own image decoder is
+# replaced by ours so that every image goes through one path), the scene writer.
+find_package(TinyGLTF REQUIRED)
+shadelab_layer(io
+  SOURCES scene_loader.cpp scene_writer.cpp gltf_import.cpp gltf_scene.cpp
+  LAYERS shading LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS TinyGLTF::TinyGLTF)
+
+# The CPU reference renderers: the exact ray caster and the rasteriser the GPU tests compare with.
+shadelab_layer(reference SOURCES raster_reference.cpp exact_reference.cpp
+               LAYERS shading LIBS Threads::Threads)
+
+# ---- the GPU ---------------------------------------------------------------------------------------
+
+# Vulkan objects. Knows no scene type: textures arrive as plain texels, readbacks leave as bytes
+# or an ImageF (core/float_image.h).
+shadelab_layer(gpu
+  SOURCES buffer.cpp commands.cpp context.cpp descriptors.cpp image.cpp offscreen_target.cpp
+          pipeline.cpp pipeline_cache.cpp samplers.cpp shaders.cpp texture.cpp timestamps.cpp
+          vk_check.cpp
+  LAYERS core abi LIBS Vulkan::Vulkan)
+
+# Passes and pipelines: a scene uploaded, a frame rendered, the GPU session every command uses.
+shadelab_layer(render
+  SOURCES features.cpp gpu_scene.cpp gpu_session.cpp render_frame.cpp renderer.cpp scene_textures.cpp
+  LAYERS gpu shading)
 add_dependencies(shadelab_render shadelab_shaders)
 
-add_library(shadelab_bench STATIC bench/bench.cpp)
-target_link_libraries(shadelab_bench PUBLIC shadelab_render shadelab_reference PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(shadelab_bench PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  SHADELAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-# The plotting script travels beside the executables (found like the shaders).
-configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_bench.py ${CMAKE_BINARY_DIR}/bin/plot_bench.py COPYONLY)
+# ---- what the commands are made of ---------------------------------------------------------------
 
 # The numerical hard-case checker (docs/robustness.md): renders, scans and compares with the CPU
 # reference; used by `shadelab check` and tests/test_hard_cases.cpp.
-add_library(shadelab_check STATIC check/checker.cpp)
-target_link_libraries(shadelab_check PUBLIC shadelab_render shadelab_reference)
+shadelab_layer(check SOURCES checker.cpp LAYERS render reference image)
+
+# The accuracy-and-cost study behind `shadelab bench` (docs/benchmarks.md): each pipeline's error
+# against the exact reference and its GPU time. (The performance programs are benchmarks/.)
+shadelab_layer(accuracy SOURCES accuracy_bench.cpp LAYERS render reference io image
+               PRIVATE_LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(shadelab_accuracy PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                     SHADELAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# The plotting script travels beside the executables (found like the shaders).
+configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_bench.py ${CMAKE_BINARY_DIR}/bin/plot_bench.py COPYONLY)
 
 # Offscreen batch renders (docs/batch.md): job files, work items and shards, the run loop with
 # its encoder pool; used by `shadelab batch` and tests/test_batch.cpp.
-add_library(shadelab_batch STATIC
-  batch/job_file.cpp
-  batch/job_messages.cpp
-  batch/job_scene.cpp
-  batch/worker_pool.cpp
-  batch/batch_progress.cpp
-  batch/batch_runner.cpp)
-target_link_libraries(shadelab_batch PUBLIC shadelab_render Threads::Threads
-                                     PRIVATE nlohmann_json::nlohmann_json PkgConfig::OIIO)
-
-# GLSL -> SPIR-V at run time (the viewer's shader hot reload) with the glslang library, by the
-# build's rules (gpu/shader_compiler.h); SPIRV-Tools validates the result like spirv-val. Its own
-# library so that only the viewer links glslang. Debian's glslang config names the SPIRV-Tools
-# libraries without targets, so they are linked by name from the system folder.
-find_package(glslang CONFIG REQUIRED)
-add_library(shadelab_shader_compiler STATIC gpu/shader_compiler.cpp)
-# Debian's glslang is built without RTTI: UBSan's vptr check needs typeinfo it does not have.
-target_compile_options(shadelab_shader_compiler PRIVATE -fno-sanitize=vptr)
-target_include_directories(shadelab_shader_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shadelab_shader_compiler PUBLIC fmt::fmt
-  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits SPIRV-Tools)
+shadelab_layer(batch
+  SOURCES job_file.cpp job_messages.cpp job_scene.cpp worker_pool.cpp batch_progress.cpp
+          batch_runner.cpp
+  LAYERS render io image LIBS Threads::Threads
+  PRIVATE_LIBS nlohmann_json::nlohmann_json PkgConfig::OIIO)
 
 # The interactive viewer (`shadelab view`, docs/viewer.md): GLFW window and swapchain, camera
-# controls, scripted input, and the Dear ImGui panel. Debian's libimgui-dev ships the core as a
-# static library and the platform backends as sources, which are compiled in here.
+# controls, scripted input, the Dear ImGui panel, and shader hot reload through the glslang
+# library by the build's rules (view/shader_compiler.h; SPIRV-Tools validates the result like
+# spirv-val). Debian's libimgui-dev ships the core as a static library and the platform backends
+# as sources, which are compiled in here. Debian's glslang config names the SPIRV-Tools libraries
+# without targets, so they are linked by name from the system folder.
+find_package(glslang CONFIG REQUIRED)
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 set(SHADELAB_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
-add_library(shadelab_view STATIC
-  view/camera_control.cpp
-  view/input_script.cpp
-  view/window.cpp
-  view/swapchain.cpp
-  view/ui.cpp
-  view/viewer.cpp
-  view/shader_reload.cpp
-  ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
-  ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+shadelab_layer(view
+  SOURCES camera_control.cpp input_script.cpp window.cpp swapchain.cpp ui.cpp viewer.cpp
+          shader_reload.cpp shader_compiler.cpp
+  LAYERS render io image LIBS PkgConfig::GLFW3
+  PRIVATE_LIBS PkgConfig::IMGUI glslang::glslang glslang::SPIRV
+               glslang::glslang-default-resource-limits SPIRV-Tools)
+target_sources(shadelab_view PRIVATE ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+                                     ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
 find_path(SHADELAB_IMGUI_BACKEND_HEADERS imgui_impl_vulkan.h PATH_SUFFIXES imgui/backends REQUIRED)
 target_include_directories(shadelab_view PRIVATE ${SHADELAB_IMGUI_BACKEND_HEADERS})
-target_link_libraries(shadelab_view PUBLIC shadelab_render shadelab_shader_compiler PkgConfig::GLFW3
-                                    PRIVATE PkgConfig::IMGUI)
+# Debian's glslang is built without RTTI: UBSan's vptr check needs typeinfo it does not have.
+set_source_files_properties(view/shader_compiler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 # Third-party backend sources: not ours to warn about.
 set_source_files_properties(${SHADELAB_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
   ${SHADELAB_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp PROPERTIES COMPILE_OPTIONS "-w")

@@ -1,6 +1,6 @@
 # libFuzzer targets (scripts/fuzz.sh): the scene-file parser and the glTF importer, built with
-# clang's -fsanitize=fuzzer,address,undefined from the scene library's own sources, so that what
-# is fuzzed is exactly what shadelab_scene compiles.
+# clang's -fsanitize=fuzzer,address,undefined from the file-reading layers' own sources, so that
+# what is fuzzed is exactly what those libraries compile.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SHADELAB_FUZZ needs clang (libFuzzer); configure with CC=clang CXX=clang++ "
                       "(the compiler is ${CMAKE_CXX_COMPILER_ID})")
@@ -10,25 +10,33 @@ endif()
 set(SHADELAB_FUZZ_OPTIONS -O1 -g -fno-omit-frame-pointer -UNDEBUG
     -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 
-# shadelab_scene's sources, include folders and libraries, less the prebuilt tinygltf: its
+# The sources of the layers that reading a file reaches (core, scene, texture, shading, io), their
+# include folders and libraries, less the prebuilt layers themselves and tinygltf: its
 # implementation is compiled here instead (tinygltf_impl.cpp), so that the sanitizers and
 # libFuzzer's coverage reach into it.
-get_target_property(scene_dir shadelab_scene SOURCE_DIR)
-get_target_property(scene_sources shadelab_scene SOURCES)
+set(fuzz_layers shadelab_core shadelab_scene shadelab_texture shadelab_shading shadelab_io)
 set(fuzz_scene_sources)
-foreach(source IN LISTS scene_sources)
-  if(NOT IS_ABSOLUTE ${source})
-    set(source ${scene_dir}/${source})
-  endif()
-  list(APPEND fuzz_scene_sources ${source})
+set(scene_libraries)
+foreach(layer IN LISTS fuzz_layers)
+  get_target_property(layer_dir ${layer} SOURCE_DIR)
+  get_target_property(layer_sources ${layer} SOURCES)
+  foreach(source IN LISTS layer_sources)
+    if(NOT IS_ABSOLUTE ${source})
+      set(source ${layer_dir}/${source})
+    endif()
+    list(APPEND fuzz_scene_sources ${source})
+  endforeach()
+  get_target_property(layer_libraries ${layer} LINK_LIBRARIES)
+  list(APPEND scene_libraries ${layer_libraries})
 endforeach()
 find_package(TinyGLTF REQUIRED) # for its header; imported targets are per folder
-get_target_property(scene_libraries shadelab_scene LINK_LIBRARIES)
-list(REMOVE_ITEM scene_libraries TinyGLTF::TinyGLTF)
+list(REMOVE_DUPLICATES scene_libraries)
+list(REMOVE_ITEM scene_libraries TinyGLTF::TinyGLTF ${fuzz_layers})
+list(APPEND scene_libraries shadelab_abi)
 
 add_library(shadelab_scene_fuzz STATIC ${fuzz_scene_sources} tinygltf_impl.cpp)
 target_include_directories(shadelab_scene_fuzz
-  PUBLIC $<TARGET_PROPERTY:shadelab_scene,INCLUDE_DIRECTORIES>
+  PUBLIC $<TARGET_PROPERTY:shadelab_io,INCLUDE_DIRECTORIES>
   PRIVATE $<TARGET_PROPERTY:TinyGLTF::TinyGLTF,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(shadelab_scene_fuzz PUBLIC ${scene_libraries})
 target_compile_options(shadelab_scene_fuzz PRIVATE ${SHADELAB_FUZZ_OPTIONS}

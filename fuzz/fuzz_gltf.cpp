@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "fuzz_check.h"
-#include "scene/gltf_import.h"
+#include "io/gltf_import.h"
 
 namespace {
 

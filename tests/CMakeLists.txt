@@ -14,16 +14,25 @@ function(shadelab_test name)
     PROPERTIES ENVIRONMENT "SHADELAB_TEST_OUTPUT_DIR=${CMAKE_BINARY_DIR}/test-output")
 endfunction()
 
-shadelab_test(test_scene_loader LIBS shadelab_scene SOURCES test_scene_loader.cpp)
+# The layer stack (engine/CMakeLists.txt): no #include reaches a layer above or beside its own,
+# and the check itself reports each kind of violation planted in a scratch tree.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layers.EveryIncludeGoesDown
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+                 --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Layers.CheckReportsEveryKindOfViolation
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
+
+shadelab_test(test_scene_loader LIBS shadelab_io SOURCES test_scene_loader.cpp)
 shadelab_test(test_primitives LIBS shadelab_scene SOURCES test_primitives.cpp)
 shadelab_test(test_raster_reference LIBS shadelab_reference SOURCES test_raster_reference.cpp)
-shadelab_test(test_exact_reference LIBS shadelab_reference SOURCES test_exact_reference.cpp)
+shadelab_test(test_exact_reference LIBS shadelab_reference shadelab_io SOURCES test_exact_reference.cpp)
 shadelab_test(test_metrics LIBS shadelab_image SOURCES test_metrics.cpp)
 shadelab_test(test_mapping LIBS shadelab_scene SOURCES test_mapping.cpp)
-shadelab_test(test_texture LIBS shadelab_scene SOURCES test_texture.cpp)
-shadelab_test(test_texture_image LIBS shadelab_scene PkgConfig::OIIO SOURCES test_texture_image.cpp)
-shadelab_test(test_gltf LIBS shadelab_scene SOURCES test_gltf.cpp)
-shadelab_test(test_scene_writer LIBS shadelab_image SOURCES test_scene_writer.cpp)
-shadelab_test(test_cube_environment LIBS shadelab_image SOURCES test_cube_environment.cpp)
+shadelab_test(test_texture LIBS shadelab_texture SOURCES test_texture.cpp)
+shadelab_test(test_texture_image LIBS shadelab_texture shadelab_image PkgConfig::OIIO SOURCES test_texture_image.cpp)
+shadelab_test(test_gltf LIBS shadelab_io shadelab_image SOURCES test_gltf.cpp)
+shadelab_test(test_scene_writer LIBS shadelab_io shadelab_image SOURCES test_scene_writer.cpp)
+shadelab_test(test_cube_environment LIBS shadelab_io shadelab_image SOURCES test_cube_environment.cpp)
 shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gpu.cmake)

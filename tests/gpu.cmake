@@ -1,12 +1,12 @@
 # GPU tests: they render on the default Vulkan device (lavapipe in CI) with validation on.
-shadelab_test(test_gpu_render LIBS shadelab_render shadelab_reference
+shadelab_test(test_gpu_render LIBS shadelab_render shadelab_reference shadelab_io shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_render.cpp)
 add_dependencies(test_gpu_render shadelab_shaders)
 
 # Textures on the GPU: upload, sRGB, mipmaps and sampling, compared with the CPU sampler. The
 # probe compute shader is compiled (and spirv-val'ed) at build time into the tests' build folder,
 # not bin/shaders, which holds the application's shaders only.
-shadelab_test(test_gpu_texture LIBS shadelab_render
+shadelab_test(test_gpu_texture LIBS shadelab_render shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_texture.cpp)
 set(SHADELAB_TEXTURE_PROBE_SPV ${CMAKE_CURRENT_BINARY_DIR}/texture_probe.comp.spv)
 add_custom_command(
@@ -22,14 +22,14 @@ add_dependencies(test_gpu_texture shadelab_shaders test_gpu_texture_probe)
 target_compile_definitions(test_gpu_texture PRIVATE
   SHADELAB_TEXTURE_PROBE_SPV="${SHADELAB_TEXTURE_PROBE_SPV}")
 
-shadelab_test(test_layout LIBS shadelab_scene SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_layout.cpp)
+shadelab_test(test_layout LIBS shadelab_abi SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_layout.cpp)
 target_compile_definitions(test_layout PRIVATE SHADELAB_GLSLANG="${GLSLANG_VALIDATOR}")
 
 shadelab_test(test_cli LIBS shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_cli shadelab)
 
-shadelab_test(test_bench LIBS shadelab_render shadelab_reference nlohmann_json::nlohmann_json
+shadelab_test(test_bench LIBS shadelab_render shadelab_reference nlohmann_json::nlohmann_json shadelab_io shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_bench.cpp)
 target_compile_definitions(test_bench PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_bench shadelab)
@@ -41,7 +41,7 @@ add_dependencies(test_compare_cli shadelab)
 
 # The numerical hard-case suite (docs/robustness.md): tests/hard/*.json through the checker,
 # negative controls, the detector self-test, load-time errors and randomised scenes.
-shadelab_test(test_hard_cases LIBS shadelab_check
+shadelab_test(test_hard_cases LIBS shadelab_check shadelab_io
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_hard_cases.cpp)
 add_dependencies(test_hard_cases shadelab_shaders shadelab)
 target_compile_definitions(test_hard_cases PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
@@ -60,16 +60,16 @@ target_compile_definitions(test_view PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadela
 add_dependencies(test_view shadelab)
 
 # Textured renders of the three pipelines and glTF models against the CPU reference.
-shadelab_test(test_gpu_textured LIBS shadelab_render shadelab_reference
+shadelab_test(test_gpu_textured LIBS shadelab_render shadelab_reference shadelab_io shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_textured.cpp)
 add_dependencies(test_gpu_textured shadelab_shaders)
 
 # Shadow maps against the exact reference's shadow rays, acne, and on-demand shadow code.
-shadelab_test(test_gpu_shadows LIBS shadelab_render shadelab_reference
+shadelab_test(test_gpu_shadows LIBS shadelab_render shadelab_reference shadelab_io shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_gpu_shadows.cpp)
 add_dependencies(test_gpu_shadows shadelab_shaders)
 
 # Only what a scene uses: passes and pipeline variants for a matrix of feature sets.
-shadelab_test(test_feature_matrix LIBS shadelab_render
+shadelab_test(test_feature_matrix LIBS shadelab_render shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_feature_matrix.cpp)
 add_dependencies(test_feature_matrix shadelab_shaders)

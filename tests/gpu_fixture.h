@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "image/image.h"
+#include "core/float_image.h"
 #include "image/image_io.h"
 #include "reference/raster_reference.h"
 #include "render/render_frame.h"

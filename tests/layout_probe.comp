@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Declares every shared block so that tests/test_layout.cpp can compare glslang's reflection of
-// their layouts with the C++ structs of engine/shading/shared_types.h.
+// their layouts with the C++ structs of engine/abi/shared_types.h.
 #include "shadelab/frame.glsl"
 
 layout(local_size_x = 1) in;

@@ -17,7 +17,7 @@
 #include "gpu_fixture.h"
 #include "image/metrics.h"
 #include "reference/exact_reference.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 #include "run_command.h"
 

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "image/image_io.h"
-#include "scene/scene_loader.h"
-#include "scene/scene_writer.h"
+#include "io/scene_loader.h"
+#include "io/scene_writer.h"
 #include "shading/lighting.h"
 #include "texture/cube_faces.h"
 #include "texture/texture_image.h"

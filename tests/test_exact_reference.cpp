@@ -17,7 +17,7 @@
 #include "reference/exact_reference.h"
 #include "reference/raster_reference.h"
 #include "shading/lighting.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 #include "scene/transform.h"
 #include "shading/pack.h"
 

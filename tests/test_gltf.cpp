@@ -3,7 +3,7 @@
 // normalized texcoords, flat normals, node matrices, errors); and the public test models in
 // ../shared/data/gltf, whose expected values come from their JSON and READMEs. Every error must be
 // one line that names the file.
-#include "scene/gltf_import.h"
+#include "io/gltf_import.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 namespace {

@@ -16,7 +16,7 @@
 #include "image/metrics.h"
 #include "render/features.h"
 #include "scene/primitives.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 #include "scene/transform.h"
 
 namespace sl::test {

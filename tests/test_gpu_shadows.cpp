@@ -11,7 +11,7 @@
 #include "gpu_fixture.h"
 #include "reference/exact_reference.h"
 #include "render/features.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl::test {
 namespace {

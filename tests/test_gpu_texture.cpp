@@ -28,7 +28,7 @@
 #include "gpu/descriptors.h"
 #include "gpu/pipeline.h"
 #include "gpu/shaders.h"
-#include "gpu/texture.h"
+#include "render/scene_textures.h"
 #include "gpu/vk_check.h"
 #include "gpu_fixture.h"
 #include "texture/procedural.h"

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "gpu_fixture.h"
-#include "scene/gltf_scene.h"
-#include "scene/scene_loader.h"
+#include "io/gltf_scene.h"
+#include "io/scene_loader.h"
 #include "texture/procedural.h"
 
 namespace sl::test {

@@ -25,7 +25,7 @@
 #include "check/checker.h"
 #include "gpu_fixture.h"
 #include "scene/primitives.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 #include "scene/transform.h"
 #include "shading/lighting.h"
 #include "shading/pack.h"

@@ -1,6 +1,6 @@
 // The GPU structs of shaders/include/shadelab/gpu_types.h, as C++ lays them out, against
 // glslang's reflection of the same blocks (tests/layout_probe.comp, compiled here with
-// glslangValidator -q). static_asserts in engine/shading/shared_types.h pin the sizes; this test
+// glslangValidator -q). static_asserts in engine/abi/shared_types.h pin the sizes; this test
 // proves those numbers are what the shader compiler uses.
 #include <cstdio>
 #include <cstring>
@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "shading/shared_types.h"
+#include "abi/shared_types.h"
 
 namespace sl {
 namespace {

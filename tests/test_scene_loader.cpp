@@ -1,6 +1,6 @@
 // The scene loader: values, defaults, and one test per kind of bad input, each checking that the
 // message names the file, the exact field path and the problem (docs/scene-format.md).
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 #include <gtest/gtest.h>
 

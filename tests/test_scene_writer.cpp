@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "image/image_io.h"
-#include "scene/gltf_scene.h"
-#include "scene/scene_loader.h"
-#include "scene/scene_writer.h"
+#include "io/gltf_scene.h"
+#include "io/scene_loader.h"
+#include "io/scene_writer.h"
 
 namespace sl {
 namespace {

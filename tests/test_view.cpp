@@ -27,7 +27,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "gpu/shader_compiler.h"
+#include "view/shader_compiler.h"
 #include "gpu/shaders.h"
 #include "image/image_io.h"
 #include "view/camera_control.h"

@@ -1,9 +1,9 @@
 // shadelab bench: accuracy against the exact reference and GPU time, per pipeline, across
-// tessellation, resolution and light count (engine/bench/bench.h; docs/benchmarks.md).
+// tessellation, resolution and light count (engine/accuracy/accuracy_bench.h; docs/benchmarks.md).
 #include <cstdio>
 
 #include "apps/shadelab/commands.h"
-#include "bench/bench.h"
+#include "accuracy/accuracy_bench.h"
 
 namespace sl::app {
 

@@ -12,7 +12,7 @@
 #include "apps/shadelab/commands.h"
 #include "check/checker.h"
 #include "image/image_io.h"
-#include "scene/gltf_scene.h"
+#include "io/gltf_scene.h"
 
 namespace sl::app {
 

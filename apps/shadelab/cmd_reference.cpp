@@ -13,7 +13,7 @@
 #include "apps/shadelab/commands.h"
 #include "image/image_io.h"
 #include "reference/exact_reference.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl::app {
 

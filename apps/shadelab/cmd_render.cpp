@@ -9,8 +9,9 @@
 #include "apps/shadelab/commands.h"
 #include "image/image_io.h"
 #include "render/features.h"
+#include "render/gpu_session.h"
 #include "render/render_frame.h"
-#include "scene/gltf_scene.h"
+#include "io/gltf_scene.h"
 
 namespace sl::app {
 
@@ -34,22 +35,6 @@ double median(std::vector<double> v) {
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-
-// Everything the render owns on the GPU, torn down in one place in reverse order.
-struct Session {
-  GpuContext context;
-  Renderer renderer;
-  GpuScene gpuScene;
-  OffscreenTarget target;
-  ~Session() {
-    if (renderer.context) {
-      destroyOffscreenTarget(context, target);
-      destroyGpuScene(renderer, gpuScene);
-      destroyRenderer(renderer);
-    }
-    destroyContext(context);
-  }
-};
 
 // --explain: what the scene uses, what a frame records, and every pipeline variant created.
 void explain(const Renderer &renderer, const SceneFeatures &features) {
@@ -79,11 +64,11 @@ int runRender(const RenderOptions &o) {
   if (o.samples > 0) scene.output.samples = std::uint32_t(o.samples);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
-  Session s;
-  Result<GpuContext> context =
-      createContext({.validation = o.device.validation, .device = o.device.device});
-  if (!context) return fail(context.error().message);
-  s.context = std::move(*context);
+  GpuSession s;
+  if (Result<void> ok =
+          startSession(s, {.validation = o.device.validation, .device = o.device.device});
+      !ok)
+    return fail(ok.error().message);
   const std::uint32_t maxDim = s.context.properties.limits.maxImageDimension2D;
   if (scene.output.width > maxDim || scene.output.height > maxDim)
     return fail(fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
@@ -91,24 +76,20 @@ int runRender(const RenderOptions &o) {
   if (Result<void> ok = checkSampleCount(s.context, scene.output.samples); !ok)
     return fail(fmt::format("{}: {}", o.samples > 0 ? "--samples" : o.scene + ": output.samples",
                             ok.error().message));
-  Result<Renderer> renderer = createRenderer(s.context);
-  if (!renderer) return fail(renderer.error().message);
-  s.renderer = std::move(*renderer);
-  s.gpuScene = uploadScene(s.renderer, scene);
+  useScene(s, scene);
   const bool floatOutput = isFloatImageFormat(o.output);
   const ColorFormat format = floatOutput ? ColorFormat::Float32
                              : o.linear  ? ColorFormat::Unorm8
                                          : ColorFormat::Srgb8;
-  s.target = createOffscreenTarget(s.context, {scene.output.width, scene.output.height}, format,
-                                   scene.output.samples);
+  useTarget(s, {scene.output.width, scene.output.height}, format, scene.output.samples);
 
   const FrameOptions frameOptions{.shading = shading};
-  const FrameTiming first = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
+  const FrameTiming first = renderFrame(s.renderer, s.scene, scene, s.target, frameOptions);
   if (o.frames > 0) {
     std::vector<double> gpu, cpu;
     std::optional<PipelineStats> stats;
     for (int i = 0; i < o.frames; ++i) {
-      const FrameTiming t = renderFrame(s.renderer, s.gpuScene, scene, s.target, frameOptions);
+      const FrameTiming t = renderFrame(s.renderer, s.scene, scene, s.target, frameOptions);
       gpu.push_back(t.gpuMs);
       cpu.push_back(t.cpuMs);
       stats = t.statistics;
@@ -116,7 +97,7 @@ int runRender(const RenderOptions &o) {
     std::printf("device: %s\n", s.context.chosen.name.c_str());
     std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(),
                 scene.output.width, scene.output.height,
-                (unsigned long long)s.gpuScene.triangleCount, scene.lights.size());
+                (unsigned long long)s.scene.triangleCount, scene.lights.size());
     std::printf("first frame: gpu %.3f ms, cpu %.3f ms (includes shader compilation)\n",
                 first.gpuMs, first.cpuMs);
     std::printf("%d frames: gpu median %.3f ms (min %.3f, max %.3f); cpu median %.3f ms (min %.3f, "
@@ -139,9 +120,8 @@ int runRender(const RenderOptions &o) {
           ? writeImage(o.output, readbackImage(s.target))
           : writeImage8(o.output, scene.output.width, scene.output.height, readbackBytes(s.target));
   if (!written) return fail(written.error().message);
-  if (s.context.validation->total() > 0)
-    return fail(
-        fmt::format("{} Vulkan validation messages (see above)", s.context.validation->total()));
+  if (validationMessages(s) > 0)
+    return fail(fmt::format("{} Vulkan validation messages (see above)", validationMessages(s)));
   return 0;
 }
 

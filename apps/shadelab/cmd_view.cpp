@@ -7,7 +7,7 @@
 #include <vulkan/vulkan.h>
 
 #include "apps/shadelab/commands.h"
-#include "scene/gltf_scene.h"
+#include "io/gltf_scene.h"
 #include "view/viewer.h"
 
 namespace sl::app {

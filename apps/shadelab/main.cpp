@@ -5,7 +5,7 @@
 
 #include "apps/shadelab/commands.h"
 #include "core/log.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 #include <fmt/format.h>
 

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "batch/job_messages.h"
-#include "core/json_describe.h"
-#include "scene/scene_loader.h"
+#include "io/json_describe.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 

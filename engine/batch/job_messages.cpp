@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 

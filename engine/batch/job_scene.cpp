@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "batch/job_messages.h"
-#include "scene/gltf_scene.h"
-#include "scene/scene_loader.h"
+#include "io/gltf_scene.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 

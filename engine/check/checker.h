@@ -29,7 +29,7 @@
 
 #include <glm/glm.hpp>
 
-#include "image/image.h"
+#include "core/float_image.h"
 #include "render/renderer.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"

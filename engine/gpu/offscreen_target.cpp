@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "gpu/commands.h"
-#include "image/image_io.h"
+#include "core/srgb.h"
 
 namespace sl {
 

@@ -12,7 +12,7 @@
 #include "gpu/context.h"
 #include "gpu/image.h"
 #include "core/result.h"
-#include "image/image.h"
+#include "core/float_image.h"
 
 namespace sl {
 

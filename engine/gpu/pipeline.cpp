@@ -3,7 +3,6 @@
 #include <chrono>
 
 #include "gpu/vk_check.h"
-#include "scene/mesh.h"
 
 namespace sl {
 
@@ -79,16 +78,14 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
        .pSpecializationInfo = &spec.info}};
 
   const VkVertexInputBindingDescription binding{
-      .binding = 0, .stride = sizeof(Vertex), .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
+      .binding = 0, .stride = desc.vertexLayout.stride, .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
   std::vector<VkVertexInputAttributeDescription> attributes;
   if (desc.vertexInputs & kVertexPosition)
-    attributes.push_back(
-        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, position))});
+    attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, desc.vertexLayout.position});
   if (desc.vertexInputs & kVertexNormal)
-    attributes.push_back(
-        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, std::uint32_t(offsetof(Vertex, normal))});
+    attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, desc.vertexLayout.normal});
   if (desc.vertexInputs & kVertexUv)
-    attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, std::uint32_t(offsetof(Vertex, uv))});
+    attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, desc.vertexLayout.uv});
   const VkPipelineVertexInputStateCreateInfo vertexInput{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
       .vertexBindingDescriptionCount = attributes.empty() ? 0u : 1u,

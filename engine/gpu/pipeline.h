@@ -16,12 +16,20 @@ struct SpecConstant {
   std::uint32_t value;
 };
 
-// Vertex inputs, all from binding 0 with the layout of sl::Vertex (scene/mesh.h); none for shaders
-// that pull their vertices from storage buffers.
+// Vertex inputs, all from binding 0 laid out as VertexLayout says; none for shaders that pull
+// their vertices from storage buffers.
 enum VertexInputBits : std::uint32_t {
   kVertexPosition = 1u << 0, // location 0, vec3
   kVertexNormal = 1u << 1,   // location 1, vec3
   kVertexUv = 1u << 2,       // location 2, vec2
+};
+
+// Where the inputs sit in one vertex of binding 0, in bytes (the renderer's is sl::Vertex's).
+struct VertexLayout {
+  std::uint32_t stride = 0;
+  std::uint32_t position = 0;
+  std::uint32_t normal = 0;
+  std::uint32_t uv = 0;
 };
 
 struct GraphicsPipelineDesc {
@@ -30,6 +38,7 @@ struct GraphicsPipelineDesc {
   std::vector<SpecConstant> specialization; // given to both stages
   VkPipelineLayout layout = VK_NULL_HANDLE;
   std::uint32_t vertexInputs = kVertexPosition | kVertexNormal;
+  VertexLayout vertexLayout; // required when vertexInputs is not 0
   VkFormat colorFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // UNDEFINED: depth only
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   VkCullModeFlags cullMode = VK_CULL_MODE_BACK_BIT;

@@ -1,38 +1,38 @@
 #pragma once
-// Scene textures on the GPU: an sl::TextureImage (scene.h) uploaded into a sampled image, with a
-// mip chain generated on the GPU, and the sampler a TextureRef asks for. The CPU reference of
-// what these sample is texture/texture_sampler.h; tests/test_gpu_texture.cpp compares the two.
-// The caller owns the returned image and sampler (destroyImage, vkDestroySampler).
+// Sampled textures from plain texel data: an image of a given format filled level by level from
+// host memory through a staging buffer, with the levels that were not given generated on the GPU
+// by linear blits. Knows no scene type: render/scene_textures.h turns an sl::TextureImage and a
+// TextureRef into these calls. The caller owns the returned image (destroyImage).
+#include <cstddef>
 #include <cstdint>
-#include <vector>
+#include <span>
 
 #include <vulkan/vulkan.h>
 
-#include "core/result.h"
 #include "gpu/context.h"
 #include "gpu/image.h"
-#include "scene/scene.h"
 
 namespace sl {
 
-// R8G8B8A8_SRGB (decoded to linear by the sampler, before filtering), R8G8B8A8_UNORM,
-// R32G32B32A32_SFLOAT.
-VkFormat textureFormat(TextureImage::Encoding encoding);
+// One mip level's texels, tightly packed rows top to bottom, in the format of the upload.
+struct TexturePixels {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  const void *data = nullptr;
+  std::size_t size = 0; // bytes
+};
 
-// Uploads `image` through a staging buffer. With `mipmaps`, the full chain (mipLevelCount in
-// texture_sampler.h) is generated on the GPU by a vkCmdBlitImage with VK_FILTER_LINEAR from each
-// level to the next (for sRGB the blit filters in linear and re-encodes); if the format cannot be
-// blitted with linear filtering on this device, the chain is built on the CPU the same way
-// (makeCpuTexture) and uploaded with the base. Every level is left in SHADER_READ_ONLY_OPTIMAL,
-// visible to fragment and compute shaders. Usage: SAMPLED, TRANSFER_DST and TRANSFER_SRC (the
-// blits read levels; tests read them back). Submits and waits (one-shot).
-// Errors: a malformed image (empty, wrong data size) or a format the device cannot sample. A
-// format without SAMPLED_IMAGE_FILTER_LINEAR uploads, but only a nearest sampler may read it.
-Result<Image> uploadTexture(const GpuContext &c, const TextureImage &image, bool mipmaps);
+// Whether the device can blit `format` with linear filtering (GPU mip generation).
+bool canBlitLinear(const GpuContext &c, VkFormat format);
 
-// Uploads levels given in full (level k + 1 halving level k, rounding down, as in a full chain),
-// all in the encoding of levels[0]. The CPU fallback of uploadTexture; also for precomputed mips.
-Result<Image> uploadTextureLevels(const GpuContext &c, const std::vector<TextureImage> &levels);
+// A new image of `mipLevels` levels in `format`: levels [0, given.size()) copied from `given`
+// (level k + 1 halving level k, rounding down, as in a full chain), the rest blitted each from
+// the one above with VK_FILTER_LINEAR (the caller checks canBlitLinear when given.size() <
+// mipLevels). Every level is left in SHADER_READ_ONLY_OPTIMAL, visible to fragment and compute
+// shaders. Usage: SAMPLED, TRANSFER_DST and TRANSFER_SRC (the blits read levels; tests read them
+// back). Submits and waits (one-shot).
+Image createMipmappedTexture(const GpuContext &c, VkFormat format, std::uint32_t mipLevels,
+                             std::span<const TexturePixels> given);
 
 // The device's anisotropy limit, or 1 when samplerAnisotropy is not enabled.
 float maxAnisotropy(const GpuContext &c);
@@ -44,14 +44,5 @@ float maxAnisotropy(const GpuContext &c);
 // hard-case scene (uv scale 1e5 on a 1e-3 object) did not finish in minutes. Elsewhere the
 // sampler clamps it to maxAnisotropy.
 float renderAnisotropy(const GpuContext &c, float requested);
-
-// The sampler for `ref` (wrap per axis, filter, anisotropy, border) on an image of `mipLevels`
-// levels. Nearest: NEAREST min/mag, mipmap NEAREST, maxLod 0; linear: LINEAR, maxLod 0 (both use
-// level 0 only, whatever the image holds); trilinear: LINEAR with mipmap LINEAR, maxLod =
-// mipLevels. Anisotropy min(ref.anisotropy, maxAnisotropy(c)), enabled only when that exceeds 1
-// and the filter is trilinear (anisotropic filtering chooses mip levels, which nearest and linear
-// must not use). Border colours are the stock VK_BORDER_COLOR_FLOAT_* (linear, so no
-// custom-border-colour extension is needed).
-VkSampler createTextureSampler(const GpuContext &c, const TextureRef &ref, std::uint32_t mipLevels);
 
 } // namespace sl

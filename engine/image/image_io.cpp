@@ -83,15 +83,6 @@ Result<void> writeRgb8(const fs::path &path, std::uint32_t width, std::uint32_t 
 
 } // namespace
 
-float linearToSrgb(float v) {
-  v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
-  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-}
-
-float srgbToLinear(float s) {
-  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-}
-
 bool isFloatImageFormat(const fs::path &path) {
   const std::string e = lowerExtension(path);
   return e == ".exr" || e == ".hdr" || e == ".pfm";

@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "core/result.h"
-#include "image/image.h"
+#include "core/float_image.h"
+#include "core/srgb.h"
 
 namespace sl {
 
@@ -48,8 +49,5 @@ void rgbaToRgb8(const std::uint8_t *rgba, std::size_t pixels, std::uint8_t *rgb)
 // Any file OpenImageIO reads, as linear float RGBA (8-bit files are taken to be sRGB-encoded
 // unless linear; a missing alpha channel becomes 1).
 Result<ImageF> readImage(const std::filesystem::path &path, bool linear = false);
-
-float linearToSrgb(float linear); // exact sRGB transfer function, input clamped to [0,1]
-float srgbToLinear(float encoded);
 
 } // namespace sl

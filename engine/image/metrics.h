@@ -8,7 +8,7 @@
 #include <span>
 
 #include "core/result.h"
-#include "image/image.h"
+#include "core/float_image.h"
 
 namespace sl {
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "core/result.h"
-#include "image/image.h"
+#include "core/float_image.h"
 #include "scene/scene.h"
 #include "shading/lighting.h"
 

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "image/image.h"
+#include "core/float_image.h"
 #include "scene/scene.h"
 
 namespace sl {

@@ -9,7 +9,7 @@
 #include "core/log.h"
 #include "gpu/commands.h"
 #include "gpu/descriptors.h"
-#include "gpu/texture.h"
+#include "render/scene_textures.h"
 #include "scene/mapping.h"
 #include "scene/object_mesh.h"
 #include "scene/transform.h"

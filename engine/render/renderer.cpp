@@ -6,6 +6,7 @@
 #include "gpu/pipeline.h"
 #include "gpu/shaders.h"
 #include "gpu/vk_check.h"
+#include "scene/mesh.h"
 
 namespace sl {
 
@@ -156,6 +157,10 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
   desc.colorFormat = key.colorFormat;
   desc.specialization = specialization(key);
   desc.samples = VkSampleCountFlagBits(key.samples);
+  desc.vertexLayout = {.stride = sizeof(Vertex),
+                       .position = std::uint32_t(offsetof(Vertex, position)),
+                       .normal = std::uint32_t(offsetof(Vertex, normal)),
+                       .uv = std::uint32_t(offsetof(Vertex, uv))};
   switch (key.kind) {
   case PipelineKind::Flat:
     desc.vertexShader = r.shaders.at("flat.vert"); // pulls its vertices from storage buffers

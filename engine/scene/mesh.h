@@ -7,7 +7,7 @@
 
 #include <glm/glm.hpp>
 
-#include "shading/shared_types.h"
+#include "abi/shared_types.h"
 
 namespace sl {
 

@@ -13,7 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/mesh.h"
-#include "shading/shared_types.h"
+#include "abi/shared_types.h"
 
 namespace sl {
 

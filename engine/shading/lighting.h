@@ -8,7 +8,7 @@
 
 #include <glm/glm.hpp>
 
-#include "shading/shared_types.h"
+#include "abi/shared_types.h"
 #include "texture/texture_sampler.h"
 
 namespace sl {

@@ -11,7 +11,7 @@
 
 #include "scene/mesh.h"
 #include "scene/scene.h"
-#include "shading/shared_types.h"
+#include "abi/shared_types.h"
 
 namespace sl {
 

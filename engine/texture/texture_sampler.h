@@ -47,7 +47,7 @@ struct CpuTexture {
 };
 
 // floor(log2(max(width, height))) + 1: the levels of a full chain (each side halves, rounding
-// down, and stops at 1), as uploadTexture (gpu/texture.h) creates them.
+// down, and stops at 1), as uploadTexture (render/scene_textures.h) creates them.
 std::uint32_t mipLevelCount(std::uint32_t width, std::uint32_t height);
 
 // Decodes `image` (Srgb8 with the exact curve, Unorm8 as b/255, Float32 as is). With `mipmaps`,
@@ -94,7 +94,7 @@ int wrapTexel(std::int64_t i, int size, WrapMode mode);
 // Vulkan's stock float border colours, linear RGBA (never sRGB-decoded).
 glm::vec4 borderColor(BorderColor border);
 
-// Samples `texture` at `uv` as a Vulkan sampler made by createTextureSampler (gpu/texture.h) with
+// Samples `texture` at `uv` as a Vulkan sampler made by createTextureSampler (render/scene_textures.h) with
 // textureLod(uv, lod) does:
 // - nearest: texel (floor(u·W), floor(v·H)) of level 0;
 // - linear: bilinear at (u·W − 0.5, v·H − 0.5) on level 0, four wrapped texels;

@@ -1,7 +1,7 @@
 #pragma once
 // Shader hot reload for the viewer (docs/viewer.md): watches a shader source folder (the layout of
 // shaders/: NAME.vert|frag|comp beside include/) and, when a shader or a header it includes
-// changes, recompiles the shaders affected with the glslang library (gpu/shader_compiler.h, the
+// changes, recompiles the shaders affected with the glslang library (view/shader_compiler.h, the
 // build's rules) and swaps them into the renderer. Only the shaders the renderer loaded
 // (Renderer::shaders, by file name) are watched; a name with no source file in the folder is
 // watched for appearing.
@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "core/result.h"
-#include "gpu/shader_compiler.h"
+#include "view/shader_compiler.h"
 #include "render/renderer.h"
 
 namespace sl {

@@ -10,7 +10,7 @@
 
 #include "gpu/commands.h"
 #include "gpu/vk_check.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 

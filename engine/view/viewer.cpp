@@ -18,7 +18,7 @@
 #include "render/gpu_scene.h"
 #include "render/render_frame.h"
 #include "render/renderer.h"
-#include "scene/scene_writer.h"
+#include "io/scene_writer.h"
 #include "view/camera_control.h"
 #include "view/shader_reload.h"
 #include "view/swapchain.h"

@@ -1,7 +1,7 @@
 #ifndef SHADELAB_CONFIG_H
 #define SHADELAB_CONFIG_H
 // Constants shared by GLSL and C++. This file is written in the common subset of both languages:
-// C++ includes it inside namespace sl::gpu (engine/shading/shared_types.h), where `uint` is
+// C++ includes it inside namespace sl::gpu (engine/abi/shared_types.h), where `uint` is
 // std::uint32_t. Change a value here and both sides follow; nothing else repeats these numbers.
 
 // Size of the light array in the frame uniform block. Lights are stored sorted by type

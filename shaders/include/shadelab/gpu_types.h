@@ -2,7 +2,7 @@
 #define SHADELAB_GPU_TYPES_H
 // GPU data layouts, written once for GLSL and C++. Every struct is made of vec4/mat4/uvec4 so that
 // std140 and std430 give the same offsets as C++; scalars are packed into .w. C++ includes this
-// inside a namespace that aliases vec4/mat4/uvec4 to GLM (engine/shading/shared_types.h checks
+// inside a namespace that aliases vec4/mat4/uvec4 to GLM (engine/abi/shared_types.h checks
 // sizes and offsets with static_assert; tests/test_layout.cpp checks them against glslang).
 // All positions and directions are in world space unless stated.
 

@@ -1,4 +1,4 @@
-#include "scene/gltf_scene.h"
+#include "io/gltf_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/log.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 

@@ -1,4 +1,4 @@
-#include "bench/bench.h"
+#include "accuracy/accuracy_bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -22,7 +22,7 @@
 #include "image/image_io.h"
 #include "reference/exact_reference.h"
 #include "render/render_frame.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 

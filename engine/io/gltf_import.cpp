@@ -1,4 +1,4 @@
-#include "scene/gltf_import.h"
+#include "io/gltf_import.h"
 
 // The import runs in four steps, each trusting what the one before checked:
 //   1. the container: a .glb is split into its JSON and BIN chunks (checked here, not by
@@ -35,8 +35,8 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
-#include "core/json_describe.h"
-#include "scene/scene_loader.h"
+#include "io/json_describe.h"
+#include "io/scene_loader.h"
 #include "texture/texture_image.h"
 
 namespace sl {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/result.h"
-#include "scene/gltf_import.h"
+#include "io/gltf_import.h"
 #include "scene/scene.h"
 
 namespace sl {

@@ -1,4 +1,4 @@
-#include "scene/scene_writer.h"
+#include "io/scene_writer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 namespace sl {
 namespace {

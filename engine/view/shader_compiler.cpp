@@ -1,4 +1,4 @@
-#include "gpu/shader_compiler.h"
+#include "view/shader_compiler.h"
 
 #include <algorithm>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "scene/scene_loader.h"
+#include "io/scene_loader.h"
 
 #include <algorithm>
 #include <array>
@@ -15,10 +15,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "core/json_describe.h"
+#include "io/json_describe.h"
 #include "core/log.h"
-#include "scene/gltf_import.h"
-#include "scene/gltf_scene.h"
+#include "io/gltf_import.h"
+#include "io/gltf_scene.h"
 #include "shading/shadow_views.h"
 #include "texture/cube_faces.h"
 #include "texture/procedural.h"

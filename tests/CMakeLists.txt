@@ -22,6 +22,12 @@ add_test(NAME Layers.EveryIncludeGoesDown
                  --root ${PROJECT_SOURCE_DIR})
 add_test(NAME Layers.CheckReportsEveryKindOfViolation
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
+# Functions of engine/ and apps/ stay ≤ 90 lines and files ≤ 800 (CONTRIBUTING.md).
+add_test(NAME CodeSize.FunctionsAndFilesStaySmall
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py
+                 --root ${PROJECT_SOURCE_DIR})
+add_test(NAME CodeSize.CheckReportsLongFunctionsAndFiles
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py --self-test)
 
 shadelab_test(test_scene_loader LIBS shadelab_io SOURCES test_scene_loader.cpp)
 shadelab_test(test_primitives LIBS shadelab_scene SOURCES test_primitives.cpp)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "gpu/image.h"
 #include "gpu/vk_check.h"
 
 namespace sl {
@@ -105,14 +106,7 @@ Swapchain createSwapchain(const GpuContext &c, VkSurfaceKHR surface, VkExtent2D 
   vkGetSwapchainImagesKHR(c.device, s.swapchain, &n, s.images.data());
   s.overlayPass = createOverlayPass(c, s.format);
   for (VkImage image : s.images) {
-    const VkImageViewCreateInfo viewInfo{
-        .sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
-        .image = image,
-        .viewType = VK_IMAGE_VIEW_TYPE_2D,
-        .format = s.format,
-        .subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}};
-    VkImageView view = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateImageView(c.device, &viewInfo, nullptr, &view));
+    const VkImageView view = createLayerView(c, Image{.image = image, .format = s.format}, 0);
     s.views.push_back(view);
     const VkFramebufferCreateInfo fbInfo{.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
                                          .renderPass = s.overlayPass,

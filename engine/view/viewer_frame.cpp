@@ -1,0 +1,424 @@
+#include "view/viewer_frame.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "core/log.h"
+#include "gpu/commands.h"
+#include "gpu/image.h"
+#include "gpu/offscreen_target.h"
+#include "gpu/vk_check.h"
+#include "image/image_io.h"
+#include "render/features.h"
+#include "render/render_frame.h"
+
+namespace sl {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+void createPresentSync(const GpuContext &c, PresentSync &p) {
+  const VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+                                         .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+                                         .queueFamilyIndex = c.queueFamily};
+  VK_CHECK(vkCreateCommandPool(c.device, &poolInfo, nullptr, &p.pool));
+  const VkCommandBufferAllocateInfo allocInfo{.sType =
+                                                  VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
+                                              .commandPool = p.pool,
+                                              .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
+                                              .commandBufferCount = 1};
+  VK_CHECK(vkAllocateCommandBuffers(c.device, &allocInfo, &p.cmd));
+  const VkFenceCreateInfo fenceInfo{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO,
+                                    .flags = VK_FENCE_CREATE_SIGNALED_BIT};
+  VK_CHECK(vkCreateFence(c.device, &fenceInfo, nullptr, &p.done));
+  const VkSemaphoreCreateInfo semInfo{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VK_CHECK(vkCreateSemaphore(c.device, &semInfo, nullptr, &p.acquired));
+}
+
+void destroyPresentSync(const GpuContext &c, PresentSync &p) {
+  if (p.acquired) vkDestroySemaphore(c.device, p.acquired, nullptr);
+  if (p.done) vkDestroyFence(c.device, p.done, nullptr);
+  if (p.pool) vkDestroyCommandPool(c.device, p.pool, nullptr);
+  p = {};
+}
+
+std::uint32_t samples(const ViewerFrame &f) { return std::uint32_t(f.gpu.target.samples); }
+
+void recreateSwapchain(ViewerFrame &f, VkExtent2D extent) {
+  const GpuContext &c = f.gpu.context;
+  vkDeviceWaitIdle(c.device);
+  f.swapchain = createSwapchain(c, f.window.surface, extent, f.vsync, &f.swapchain);
+  onSwapchainRecreated(f.swapchain);
+  useTarget(f.gpu, f.swapchain.extent, ColorFormat::Srgb8, samples(f));
+  f.resized = false;
+}
+
+// The last pixels of a width that is not a multiple of 3 stay background.
+void ensureSplitTargets(ViewerFrame &f) {
+  const VkExtent2D target = f.gpu.target.extent;
+  const VkExtent2D extent{std::max(target.width / 3, 1u), target.height};
+  for (OffscreenTarget &t : f.split.thirds) {
+    if (t.color.image && t.extent.width == extent.width && t.extent.height == extent.height)
+      continue;
+    vkDeviceWaitIdle(f.gpu.context.device);
+    destroyOffscreenTarget(f.gpu.context, t);
+    t = createOffscreenTarget(f.gpu.context, extent, ColorFormat::Srgb8, samples(f));
+  }
+}
+
+// Materials edited in the panel reach the draws' push constants; no pipeline changes.
+void patchMaterials(ViewerFrame &f, const ViewerState &s) {
+  for (DrawItem &d : f.gpu.scene.draws)
+    d.material = packMaterial(s.scene.materials[s.scene.objects[d.objectIndex].material]);
+}
+
+// The first frame after a reload recreated the pipelines it draws with: how long that took.
+void reportPipelineRecreation(ViewerFrame &f, PanelState &panel) {
+  const std::vector<PipelineCreation> &creations = f.gpu.renderer.creations;
+  double ms = 0;
+  const std::size_t first = *f.reload.creationsAtReload;
+  for (std::size_t i = first; i < creations.size(); ++i) ms += creations[i].milliseconds;
+  const std::size_t n = creations.size() - first;
+  panel.shaderStatus += fmt::format(", {} pipeline{} in {:.0f} ms", n, n == 1 ? "" : "s", ms);
+  log::info("viewer: recreated {} pipeline{} in {:.1f} ms", n, n == 1 ? "" : "s", ms);
+  f.reload.creationsAtReload.reset();
+}
+
+// ---- Screenshots: the offscreen image, never the panel ----
+
+// The split view as one image: the three methods' renders side by side, each as `render
+// --shading M --size (W/3)xH` would draw it.
+Result<void> writeSplitScreenshot(ViewerFrame &f, const Scene &scene, const fs::path &path) {
+  ensureSplitTargets(f);
+  const VkExtent2D third = f.split.thirds[0].extent;
+  const std::uint32_t width = 3 * third.width, height = third.height;
+  if (isFloatImageFormat(path)) {
+    ImageF image = makeImage(width, height, glm::vec4(0.0f));
+    OffscreenTarget t =
+        createOffscreenTarget(f.gpu.context, third, ColorFormat::Float32, samples(f));
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      renderFrame(f.gpu.renderer, f.gpu.scene, scene, t,
+                  {.shading = kAllShadingMethods[i], .shininessAtRunTime = true});
+      const ImageF part = readbackImage(t);
+      for (std::uint32_t y = 0; y < height; ++y)
+        for (std::uint32_t x = 0; x < third.width; ++x)
+          image.at(i * third.width + x, y) = part.at(x, y);
+    }
+    destroyOffscreenTarget(f.gpu.context, t);
+    return writeImage(path, image);
+  }
+  std::vector<std::uint8_t> bytes(std::size_t(width) * height * 4);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    renderFrame(f.gpu.renderer, f.gpu.scene, scene, f.split.thirds[i],
+                {.shading = kAllShadingMethods[i], .shininessAtRunTime = true});
+    f.split.inTransferSrc[i] = true;
+    const std::vector<std::uint8_t> part = readbackBytes(f.split.thirds[i]);
+    for (std::uint32_t y = 0; y < height; ++y)
+      std::copy_n(part.begin() + std::ptrdiff_t(y) * third.width * 4, third.width * 4,
+                  bytes.begin() + (std::ptrdiff_t(y) * width + i * third.width) * 4);
+  }
+  return writeImage8(path, width, height, bytes);
+}
+
+// The offscreen image of the scene as it is now (8-bit formats: the viewer's own sRGB target;
+// float formats: a float target of the same size, as `render` does).
+Result<void> writeScreenshot(ViewerFrame &f, const ViewerState &s, const Scene &scene,
+                             const fs::path &path) {
+  if (Result<void> ok = checkOutputPath(path); !ok) return ok;
+  if (s.split) return writeSplitScreenshot(f, scene, path);
+  const FrameOptions options{.shading = s.shading, .readback = true, .shininessAtRunTime = true};
+  OffscreenTarget &target = f.gpu.target;
+  if (isFloatImageFormat(path)) {
+    OffscreenTarget t =
+        createOffscreenTarget(f.gpu.context, target.extent, ColorFormat::Float32, samples(f));
+    renderFrame(f.gpu.renderer, f.gpu.scene, scene, t, options);
+    Result<void> written = writeImage(path, readbackImage(t));
+    destroyOffscreenTarget(f.gpu.context, t);
+    return written;
+  }
+  renderFrame(f.gpu.renderer, f.gpu.scene, scene, target, options);
+  f.targetInTransferSrc = true;
+  return writeImage8(path, target.extent.width, target.extent.height, readbackBytes(target));
+}
+
+void writePendingScreenshots(ViewerFrame &f, ViewerState &s, const Scene &scene) {
+  for (const fs::path &path : s.pendingScreenshots) {
+    if (Result<void> ok = writeScreenshot(f, s, scene, path); !ok) {
+      s.panel.status = ok.error().message;
+      if (s.scripted) s.failure = ok.error();
+    } else {
+      s.panel.status = "wrote " + path.string();
+      log::info("viewer: wrote {}", path.string());
+    }
+  }
+  s.pendingScreenshots.clear();
+}
+
+// ---- Recording and presenting ----
+
+void toTransferSrc(VkCommandBuffer cmd, const OffscreenTarget &t) {
+  transitionImage(
+      cmd, t.color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+}
+
+// `src`'s whole image into [x0, x1) × [0, height) of the swapchain image (nearest: same size).
+void blitInto(VkCommandBuffer cmd, const OffscreenTarget &src, VkImage dst, VkOffset3D dstMin,
+              VkOffset3D dstMax) {
+  const VkImageBlit region{
+      .srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+      .srcOffsets = {{0, 0, 0}, {int(src.extent.width), int(src.extent.height), 1}},
+      .dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+      .dstOffsets = {dstMin, dstMax}};
+  vkCmdBlitImage(cmd, src.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst,
+                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, VK_FILTER_NEAREST);
+}
+
+// The background where the thirds leave pixels (widths not a multiple of 3), then the thirds.
+void blitSplit(ViewerFrame &f, const ViewerState &s, VkImage swapImage) {
+  const VkCommandBuffer cmd = f.sync.cmd;
+  const glm::vec3 bg = s.scene.output.background;
+  const VkClearColorValue clear{{bg.r, bg.g, bg.b, 1.0f}};
+  const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  vkCmdClearColorImage(cmd, swapImage, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &clear, 1, &all);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    const OffscreenTarget &t = f.split.thirds[i];
+    if (!f.split.inTransferSrc[i]) toTransferSrc(cmd, t);
+    const int w = int(t.extent.width), h = int(t.extent.height);
+    blitInto(cmd, t, swapImage, {int(i) * w, 0, 0}, {int(i + 1) * w, h, 1});
+  }
+}
+
+// Blit the offscreen frame into the swapchain image, then the overlay pass (-> PRESENT_SRC).
+void recordPresent(ViewerFrame &f, const ViewerState &s, std::uint32_t imageIndex) {
+  const VkCommandBuffer cmd = f.sync.cmd;
+  VK_CHECK(vkResetCommandBuffer(cmd, 0));
+  const VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                                       .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+  if (!f.targetInTransferSrc && !s.split) toTransferSrc(cmd, f.gpu.target);
+  const Image swapImage{.image = f.swapchain.images[imageIndex],
+                        .format = f.swapchain.format,
+                        .extent = f.swapchain.extent};
+  // Waits on the acquire semaphore at the transfer stage (see the submit).
+  transitionImage(cmd, swapImage, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, 0, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const VkExtent2D dst = f.swapchain.extent;
+  if (!s.split)
+    blitInto(cmd, f.gpu.target, swapImage.image, {0, 0, 0}, {int(dst.width), int(dst.height), 1});
+  else
+    blitSplit(f, s, swapImage.image);
+  const VkRenderPassBeginInfo pass{.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO,
+                                   .renderPass = f.swapchain.overlayPass,
+                                   .framebuffer = f.swapchain.framebuffers[imageIndex],
+                                   .renderArea = {{0, 0}, dst}};
+  vkCmdBeginRenderPass(cmd, &pass, VK_SUBPASS_CONTENTS_INLINE);
+  recordOverlay(cmd);
+  vkCmdEndRenderPass(cmd);
+  VK_CHECK(vkEndCommandBuffer(cmd));
+}
+
+// Acquire, record, submit, present. False when the swapchain was out of date at the acquire
+// (nothing presented; the next frame recreates it).
+bool presentFrame(ViewerFrame &f, const ViewerState &s) {
+  const VkDevice device = f.gpu.context.device;
+  VK_CHECK(vkWaitForFences(device, 1, &f.sync.done, VK_TRUE, UINT64_MAX));
+  std::uint32_t imageIndex = 0;
+  VkResult acquired = vkAcquireNextImageKHR(device, f.swapchain.swapchain, UINT64_MAX,
+                                            f.sync.acquired, VK_NULL_HANDLE, &imageIndex);
+  if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+    f.resized = true;
+    return false;
+  }
+  if (acquired != VK_SUBOPTIMAL_KHR) VK_CHECK(acquired);
+  VK_CHECK(vkResetFences(device, 1, &f.sync.done));
+  recordPresent(f, s, imageIndex);
+  const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+  const VkSubmitInfo submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO,
+                            .waitSemaphoreCount = 1,
+                            .pWaitSemaphores = &f.sync.acquired,
+                            .pWaitDstStageMask = &waitStage,
+                            .commandBufferCount = 1,
+                            .pCommandBuffers = &f.sync.cmd,
+                            .signalSemaphoreCount = 1,
+                            .pSignalSemaphores = &f.swapchain.renderDone[imageIndex]};
+  VK_CHECK(vkQueueSubmit(f.gpu.context.queue, 1, &submit, f.sync.done));
+  const VkPresentInfoKHR present{.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR,
+                                 .waitSemaphoreCount = 1,
+                                 .pWaitSemaphores = &f.swapchain.renderDone[imageIndex],
+                                 .swapchainCount = 1,
+                                 .pSwapchains = &f.swapchain.swapchain,
+                                 .pImageIndices = &imageIndex};
+  const VkResult presented = vkQueuePresentKHR(f.gpu.context.queue, &present);
+  if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR ||
+      acquired == VK_SUBOPTIMAL_KHR)
+    f.resized = true;
+  else
+    VK_CHECK(presented);
+  return true;
+}
+
+// ---- One loop iteration ----
+
+enum class FrameStart { Closed, Minimised, Draw };
+
+// Events, the swapchain at the framebuffer's size, and the fly keys.
+FrameStart beginFrame(ViewerFrame &f, ViewerState &s, const std::set<std::string> &scriptHeld,
+                      Clock::time_point t0) {
+  glfwPollEvents();
+  if (glfwWindowShouldClose(f.window.window)) return FrameStart::Closed;
+  const VkExtent2D extent = framebufferExtent(f.window);
+  if (extent.width == 0 || extent.height == 0) { // minimised: nothing to present
+    if (!s.scripted) glfwWaitEvents();
+    return FrameStart::Minimised;
+  }
+  if (f.resized || extent.width != f.swapchain.extent.width ||
+      extent.height != f.swapchain.extent.height)
+    recreateSwapchain(f, extent);
+
+  const double seconds =
+      s.scripted ? kScriptFrameSeconds
+                 : std::min(std::chrono::duration<double>(t0 - f.times.lastFrame).count(), 0.1);
+  f.times.lastFrame = t0;
+  if (s.scripted)
+    fly(s, seconds, [&](const char *k) { return scriptHeld.count(k) > 0; });
+  else if (!panelWantsKeyboard()) {
+    GLFWwindow *w = f.window.window;
+    fly(s, seconds,
+        [&](const char *k) { return glfwGetKey(w, GLFW_KEY_A + (k[0] - 'a')) == GLFW_PRESS; });
+  }
+  return FrameStart::Draw;
+}
+
+// The panel for this frame; a texture's wrap or filter edited there re-uploads the scene (new
+// samplers and mip chains; the pipelines stay).
+void updatePanel(ViewerFrame &f, ViewerState &s) {
+  pollShaders(f, s.panel, false);
+  s.panel.extent = f.gpu.target.extent;
+  buildPanel(s.panel, s.showUi);
+  if (s.panel.texturesEdited) {
+    useScene(f.gpu, s.scene);
+    s.panel.texturesEdited = false;
+  }
+  patchMaterials(f, s);
+}
+
+// The scene into the offscreen target, or each method into its third; the GPU time is the sum.
+double renderViews(ViewerFrame &f, const ViewerState &s, const Scene &scene) {
+  if (!s.split) {
+    const FrameTiming t =
+        renderFrame(f.gpu.renderer, f.gpu.scene, scene, f.gpu.target,
+                    {.shading = s.shading, .readback = false, .shininessAtRunTime = true});
+    f.targetInTransferSrc = false;
+    return t.gpuMs;
+  }
+  ensureSplitTargets(f);
+  double gpuMs = 0;
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    gpuMs += renderFrame(
+                 f.gpu.renderer, f.gpu.scene, scene, f.split.thirds[i],
+                 {.shading = kAllShadingMethods[i], .readback = false, .shininessAtRunTime = true})
+                 .gpuMs;
+    f.split.inTransferSrc[i] = false;
+  }
+  return gpuMs;
+}
+
+void recordTimes(ViewerFrame &f, PanelState &panel, double gpuMs, Clock::time_point t0) {
+  const double cpuMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  f.times.gpuMs.push_back(gpuMs);
+  f.times.cpuMs.push_back(cpuMs);
+  panel.gpuMs = gpuMs;
+  panel.cpuMs = cpuMs;
+  panel.gpuHistoryMs[panel.historyNext] = float(gpuMs);
+  panel.historyNext = (panel.historyNext + 1) % kFrameHistory;
+}
+
+} // namespace
+
+ViewerFrame::~ViewerFrame() {
+  const GpuContext &c = gpu.context;
+  if (c.device) vkDeviceWaitIdle(c.device);
+  destroyOverlay(c, overlay);
+  destroyPresentSync(c, sync);
+  if (swapchain.swapchain) destroySwapchain(c, swapchain);
+  if (reload.watch) destroyShaderWatch(*reload.watch);
+  if (gpu.renderer.context)
+    for (OffscreenTarget &t : split.thirds) destroyOffscreenTarget(c, t);
+  if (window.window) destroyWindow(c, window); // the surface, before the instance goes
+  endSession(gpu);
+}
+
+Result<void> createViewerFrame(ViewerFrame &f, const ViewerOptions &o) {
+  Result<std::vector<const char *>> extensions = windowInstanceExtensions();
+  if (!extensions) return extensions.error();
+  if (Result<void> ok = startSession(f.gpu, {.validation = o.validation,
+                                             .device = o.device,
+                                             .application = "shadelab view",
+                                             .instanceExtensions = *extensions,
+                                             .swapchain = true});
+      !ok)
+    return ok;
+  const GpuContext &c = f.gpu.context;
+  if (Result<void> ok = checkSampleCount(c, o.scene.output.samples); !ok) return ok;
+  const std::string title = fmt::format("shadelab view - {}", o.scene.source.filename().string());
+  Result<Window> window = createWindow(title, o.scene.output.width, o.scene.output.height);
+  if (!window) return window.error();
+  f.window = *window;
+  if (Result<void> ok = createSurface(c, f.window); !ok) return ok;
+  useScene(f.gpu, o.scene);
+  f.vsync = o.vsync;
+  f.swapchain = createSwapchain(c, f.window.surface, framebufferExtent(f.window), f.vsync);
+  useTarget(f.gpu, f.swapchain.extent, ColorFormat::Srgb8, o.scene.output.samples);
+  createPresentSync(c, f.sync);
+  return {};
+}
+
+Result<void> startHotReload(ViewerFrame &f, const fs::path &sourceDir, PanelState &panel) {
+  Result<ShaderWatch> watch = createShaderWatch(sourceDir, f.gpu.renderer);
+  if (!watch) return watch.error();
+  f.reload.watch = std::move(*watch);
+  panel.shaderStatus = "shaders: watching " + f.reload.watch->sourceDir.string();
+  return {};
+}
+
+void pollShaders(ViewerFrame &f, PanelState &panel, bool force) {
+  if (!f.reload.watch) return;
+  const ReloadOutcome r = pollShaderWatch(*f.reload.watch, f.gpu.renderer, force);
+  if (r.kind == ReloadOutcome::Kind::Reloaded) {
+    panel.shaderStatus = fmt::format("shaders: reloaded {} shader{} in {:.0f} ms", r.shaders,
+                                     r.shaders == 1 ? "" : "s", r.milliseconds);
+    panel.shaderError = false;
+    f.reload.creationsAtReload = f.gpu.renderer.creations.size();
+    log::info("viewer: reloaded {} shader{} in {:.1f} ms (compile and swap)", r.shaders,
+              r.shaders == 1 ? "" : "s", r.milliseconds);
+  } else if (r.kind == ReloadOutcome::Kind::Failed) {
+    panel.shaderStatus = "shaders: compile failed, the previous shaders stay:\n" + r.errors;
+    panel.shaderError = true;
+    log::warn("viewer: shader reload failed, the previous shaders stay:\n{}", r.errors);
+  }
+}
+
+bool drawFrame(ViewerFrame &f, ViewerState &s, const std::set<std::string> &scriptHeld) {
+  const Clock::time_point t0 = Clock::now();
+  const FrameStart start = beginFrame(f, s, scriptHeld, t0);
+  if (start != FrameStart::Draw) return start != FrameStart::Closed;
+  updatePanel(f, s);
+  const Scene scene = frameScene(s);
+  s.panel.features = describeFeatures(deriveFeatures(scene, s.shading));
+  const double gpuMs = renderViews(f, s, scene);
+  if (f.reload.creationsAtReload) reportPipelineRecreation(f, s.panel);
+  writePendingScreenshots(f, s, scene);
+  if (!presentFrame(f, s)) return true;
+  recordTimes(f, s.panel, gpuMs, t0);
+  return true;
+}
+
+} // namespace sl

@@ -1,0 +1,66 @@
+#pragma once
+// What the viewer's user edits and sees, apart from the GPU (view/viewer_frame.h): the scene with
+// the panel's edits, the camera, the shading override, the split view, the panel, and the
+// screenshots asked for. The keys and drags of docs/viewer.md act on it here, whether they come
+// from the window or from a --script (view/viewer_script.h).
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/result.h"
+#include "scene/scene.h"
+#include "view/camera_control.h"
+#include "view/ui.h"
+
+namespace sl {
+
+struct ViewerState {
+  Scene scene; // edited by the panel and the camera controls
+  Camera initialCamera;
+  std::vector<char> lightOn;            // one per scene light (the panel's check boxes)
+  std::optional<ShadingMethod> shading; // nullopt: each object's own method
+  // Split view (key 4): flat | Gouraud | Phong side by side, each in its own third of the window.
+  bool split = false;
+  bool showUi = true;
+  std::optional<BoundingSphere> bounds; // computed on the first F
+  PanelState panel;                     // points into this state: a state does not move
+  std::vector<std::filesystem::path> pendingScreenshots; // written after the next render
+  std::uint32_t screenshotCounter = 0;                   // P's SCENE-view-N.png
+  // A --script or --frames run: frames step kScriptFrameSeconds, and a save or screenshot that
+  // fails (or a script wait) ends the run with `failure` as its error.
+  bool scripted = false;
+  std::optional<Error> failure;
+};
+
+inline constexpr double kScriptFrameSeconds = 1.0 / 60.0; // fly steps are deterministic in scripts
+inline constexpr float kFlySpeed = 1.0f;                  // distances to the target per second
+
+// Points the panel at the state's scene, lights and shading; call once the state has its place.
+void connectPanel(ViewerState &s);
+
+// The scene as drawn: a light switched off keeps its place with zero colours, so the light counts
+// (specialization constants) and the shadow maps stay as they are and nothing is recompiled;
+// only what it adds changes. A shadowed light switched off still renders its (now unused) map.
+Scene frameScene(const ViewerState &s);
+// The scene as saved: lights switched off left out.
+Scene savedScene(const ViewerState &s);
+
+// Ctrl+S: the scene as drawn (lights switched off left out; the shading keys are a view, like
+// --shading, and are not saved) to a new file beside the original (scene_writer.h). The path
+// written, or the one-line error, goes to the panel and stderr whatever the log level.
+void saveEdited(ViewerState &s);
+
+// A key as the script names it ("1".."4", "r", "f", "p", "h", "ctrl+s"); `frame` is the size of
+// the offscreen frame (F frames the scene at its aspect).
+void handleKey(ViewerState &s, std::string_view key, VkExtent2D frame);
+// button: 0 left (orbit), 1 right and 2 middle (pan); dx, dy in window pixels.
+void handleDrag(ViewerState &s, int button, float dx, float dy, VkExtent2D frame);
+// WASD, QE held for `seconds`: `held("w")` says whether W is down.
+void fly(ViewerState &s, double seconds, const std::function<bool(const char *)> &held);
+
+} // namespace sl

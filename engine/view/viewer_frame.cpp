@@ -21,27 +21,14 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 void createPresentSync(const GpuContext &c, PresentSync &p) {
-  const VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
-                                         .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
-                                         .queueFamilyIndex = c.queueFamily};
-  VK_CHECK(vkCreateCommandPool(c.device, &poolInfo, nullptr, &p.pool));
-  const VkCommandBufferAllocateInfo allocInfo{.sType =
-                                                  VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
-                                              .commandPool = p.pool,
-                                              .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
-                                              .commandBufferCount = 1};
-  VK_CHECK(vkAllocateCommandBuffers(c.device, &allocInfo, &p.cmd));
-  const VkFenceCreateInfo fenceInfo{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO,
-                                    .flags = VK_FENCE_CREATE_SIGNALED_BIT};
-  VK_CHECK(vkCreateFence(c.device, &fenceInfo, nullptr, &p.done));
+  p.commands = createFrameCommands(c);
   const VkSemaphoreCreateInfo semInfo{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   VK_CHECK(vkCreateSemaphore(c.device, &semInfo, nullptr, &p.acquired));
 }
 
 void destroyPresentSync(const GpuContext &c, PresentSync &p) {
   if (p.acquired) vkDestroySemaphore(c.device, p.acquired, nullptr);
-  if (p.done) vkDestroyFence(c.device, p.done, nullptr);
-  if (p.pool) vkDestroyCommandPool(c.device, p.pool, nullptr);
+  destroyFrameCommands(c, p.commands);
   p = {};
 }
 
@@ -180,7 +167,7 @@ void blitInto(VkCommandBuffer cmd, const OffscreenTarget &src, VkImage dst, VkOf
 
 // The background where the thirds leave pixels (widths not a multiple of 3), then the thirds.
 void blitSplit(ViewerFrame &f, const ViewerState &s, VkImage swapImage) {
-  const VkCommandBuffer cmd = f.sync.cmd;
+  const VkCommandBuffer cmd = f.sync.commands.cmd;
   const glm::vec3 bg = s.scene.output.background;
   const VkClearColorValue clear{{bg.r, bg.g, bg.b, 1.0f}};
   const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
@@ -197,11 +184,7 @@ void blitSplit(ViewerFrame &f, const ViewerState &s, VkImage swapImage) {
 
 // Blit the offscreen frame into the swapchain image, then the overlay pass (-> PRESENT_SRC).
 void recordPresent(ViewerFrame &f, const ViewerState &s, std::uint32_t imageIndex) {
-  const VkCommandBuffer cmd = f.sync.cmd;
-  VK_CHECK(vkResetCommandBuffer(cmd, 0));
-  const VkCommandBufferBeginInfo begin{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
-                                       .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
-  VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+  const VkCommandBuffer cmd = beginFrame(f.gpu.context, f.sync.commands); // resets the fence
   if (!f.targetInTransferSrc && !s.split) toTransferSrc(cmd, f.gpu.target);
   const Image swapImage{.image = f.swapchain.images[imageIndex],
                         .format = f.swapchain.format,
@@ -229,7 +212,9 @@ void recordPresent(ViewerFrame &f, const ViewerState &s, std::uint32_t imageInde
 // (nothing presented; the next frame recreates it).
 bool presentFrame(ViewerFrame &f, const ViewerState &s) {
   const VkDevice device = f.gpu.context.device;
-  VK_CHECK(vkWaitForFences(device, 1, &f.sync.done, VK_TRUE, UINT64_MAX));
+  // The last submission waited on `acquired`: it must have finished before the acquire signals
+  // it again.
+  waitFrame(f.gpu.context, f.sync.commands);
   std::uint32_t imageIndex = 0;
   VkResult acquired = vkAcquireNextImageKHR(device, f.swapchain.swapchain, UINT64_MAX,
                                             f.sync.acquired, VK_NULL_HANDLE, &imageIndex);
@@ -238,7 +223,6 @@ bool presentFrame(ViewerFrame &f, const ViewerState &s) {
     return false;
   }
   if (acquired != VK_SUBOPTIMAL_KHR) VK_CHECK(acquired);
-  VK_CHECK(vkResetFences(device, 1, &f.sync.done));
   recordPresent(f, s, imageIndex);
   const VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
   const VkSubmitInfo submit{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO,
@@ -246,10 +230,10 @@ bool presentFrame(ViewerFrame &f, const ViewerState &s) {
                             .pWaitSemaphores = &f.sync.acquired,
                             .pWaitDstStageMask = &waitStage,
                             .commandBufferCount = 1,
-                            .pCommandBuffers = &f.sync.cmd,
+                            .pCommandBuffers = &f.sync.commands.cmd,
                             .signalSemaphoreCount = 1,
                             .pSignalSemaphores = &f.swapchain.renderDone[imageIndex]};
-  VK_CHECK(vkQueueSubmit(f.gpu.context.queue, 1, &submit, f.sync.done));
+  VK_CHECK(vkQueueSubmit(f.gpu.context.queue, 1, &submit, f.sync.commands.fence));
   const VkPresentInfoKHR present{.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR,
                                  .waitSemaphoreCount = 1,
                                  .pWaitSemaphores = &f.swapchain.renderDone[imageIndex],
@@ -270,8 +254,8 @@ bool presentFrame(ViewerFrame &f, const ViewerState &s) {
 enum class FrameStart { Closed, Minimised, Draw };
 
 // Events, the swapchain at the framebuffer's size, and the fly keys.
-FrameStart beginFrame(ViewerFrame &f, ViewerState &s, const std::set<std::string> &scriptHeld,
-                      Clock::time_point t0) {
+FrameStart prepareFrame(ViewerFrame &f, ViewerState &s, const std::set<std::string> &scriptHeld,
+                        Clock::time_point t0) {
   glfwPollEvents();
   if (glfwWindowShouldClose(f.window.window)) return FrameStart::Closed;
   const VkExtent2D extent = framebufferExtent(f.window);
@@ -408,7 +392,7 @@ void pollShaders(ViewerFrame &f, PanelState &panel, bool force) {
 
 bool drawFrame(ViewerFrame &f, ViewerState &s, const std::set<std::string> &scriptHeld) {
   const Clock::time_point t0 = Clock::now();
-  const FrameStart start = beginFrame(f, s, scriptHeld, t0);
+  const FrameStart start = prepareFrame(f, s, scriptHeld, t0);
   if (start != FrameStart::Draw) return start != FrameStart::Closed;
   updatePanel(f, s);
   const Scene scene = frameScene(s);

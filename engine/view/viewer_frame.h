@@ -17,6 +17,7 @@
 #include <vulkan/vulkan.h>
 
 #include "core/result.h"
+#include "gpu/commands.h"
 #include "render/gpu_session.h"
 #include "view/shader_reload.h"
 #include "view/swapchain.h"
@@ -34,11 +35,10 @@ struct SplitTargets {
   std::array<bool, 3> inTransferSrc{};   // the last renderFrame read it back
 };
 
-// What a present needs besides the swapchain: one command buffer, reused every frame.
+// What a present needs besides the swapchain: one command buffer and its fence (the blit +
+// overlay submission finished), reused every frame, and the acquire's semaphore.
 struct PresentSync {
-  VkCommandPool pool = VK_NULL_HANDLE;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  VkFence done = VK_NULL_HANDLE;         // the blit + overlay submission finished
+  FrameCommands commands;
   VkSemaphore acquired = VK_NULL_HANDLE; // the swapchain image may be written
 };
 

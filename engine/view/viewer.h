@@ -4,6 +4,8 @@
 // samples), blits it into the acquired swapchain image, draws the ImGui panel on top and
 // presents. Screenshots (P, --screenshot, the script's `screenshot`) are the offscreen target's
 // pixels — exactly what `shadelab render` writes at that size — never the panel.
+// The parts: view/viewer_state.h (what the user edits and sees), view/viewer_frame.h (the GPU
+// session, swapchain and one loop iteration), view/viewer_script.h (scripted runs).
 #include <cstdint>
 #include <filesystem>
 #include <optional>

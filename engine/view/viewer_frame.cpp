@@ -153,7 +153,8 @@ void toTransferSrc(VkCommandBuffer cmd, const OffscreenTarget &t) {
       VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
-// `src`'s whole image into [x0, x1) × [0, height) of the swapchain image (nearest: same size).
+// `src`'s whole image into the box [dstMin, dstMax) of the swapchain image (nearest: the sizes
+// match).
 void blitInto(VkCommandBuffer cmd, const OffscreenTarget &src, VkImage dst, VkOffset3D dstMin,
               VkOffset3D dstMax) {
   const VkImageBlit region{

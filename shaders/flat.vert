@@ -13,10 +13,10 @@ layout(set = 0, binding = kBindingIndices, std430) readonly buffer IndexBlock { 
 layout(location = 0) flat out vec3 vColor;
 
 void main() {
-  uvec4 offsets = objects[push.object.x].offsets;
-  uint corner = uint(gl_VertexIndex) - offsets.z; // 0 .. 3·faces − 1 within this object
-  uint base = (indexData[gl_VertexIndex] + offsets.w) * kVertexFloats;
+  GpuObject obj = objects[drawObject(push)];
+  uint corner = uint(gl_VertexIndex) - objectFirstIndex(obj); // 0 .. 3·faces − 1 in this object
+  uint base = (indexData[gl_VertexIndex] + objectVertexOffset(obj)) * kVertexFloats;
   vec3 position = vec3(vertexData[base], vertexData[base + 1u], vertexData[base + 2u]);
-  vColor = vec3(faceColors[offsets.x + corner / 3u]);
-  gl_Position = clipPosition(objects[push.object.x].model, position);
+  vColor = vec3(faceColors[objectFirstFace(obj) + corner / 3u]);
+  gl_Position = clipPosition(obj.model, position);
 }

@@ -11,9 +11,9 @@ layout(set = 0, binding = kBindingFaceColors, std430) writeonly buffer FaceColor
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
-  if (i >= push.object.y) return;
-  GpuObject obj = objects[push.object.x];
-  uint face = obj.offsets.x + i;
+  if (i >= drawFaceCount(push)) return;
+  GpuObject obj = objects[drawObject(push)];
+  uint face = objectFirstFace(obj) + i;
   vec3 p = toWorldPoint(obj.model, vec3(faces[face].center));
   vec3 n = toWorldNormal(obj.normalMatrix, vec3(faces[face].normal));
   GpuMaterial m = push.material;
@@ -22,8 +22,8 @@ void main() {
   // has no screen-space footprint to pick a mip level by.
   if (textureMode != kTextureNone) {
     vec3 q = vec3(obj.proxyFromObject * vec4(vec3(faces[face].center), 1.0));
-    vec2 uv = textureMode == kTextureProxy ? centroidUv(proxyKind, q)
-                                           : vec2(faces[face].center.w, faces[face].normal.w);
+    vec2 uv =
+        textureMode == kTextureProxy ? centroidUv(proxyKind, q) : faceCentroidUv(faces[face]);
     uv = transformUv(obj.uvRow0, obj.uvRow1, uv);
     m = texturedMaterial(m, textureLod(materialTexture, uv, 0.0).rgb);
   }

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#define SL_FRAGMENT_STAGE 1 // see texture.glsl
 #include "shadelab/frame.glsl"
 #include "shadelab/texture.glsl"
 

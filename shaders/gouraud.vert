@@ -16,7 +16,7 @@ layout(location = 4) flat out vec4 vUvRow0;
 layout(location = 5) flat out vec4 vUvRow1;
 
 void main() {
-  GpuObject obj = objects[push.object.x];
+  GpuObject obj = objects[drawObject(push)];
   vec3 p = toWorldPoint(obj.model, inPosition);
   vec3 n = toWorldNormal(obj.normalMatrix, inNormal);
   if (textureMode == kTextureNone) {

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-#define SL_FRAGMENT_STAGE 1 // shadow.glsl: implicit-level sampling
+#define SL_FRAGMENT_STAGE 1 // shadow.glsl: implicit-level sampling (see texture.glsl)
 // Phong shading: the interpolated normal renormalised and the reflection model per fragment, with
 // the material's texture (if any) modulating kd and ka.
 #include "shadelab/frame.glsl"

@@ -15,7 +15,7 @@ layout(location = 4) flat out vec4 vUvRow0;
 layout(location = 5) flat out vec4 vUvRow1;
 
 void main() {
-  GpuObject obj = objects[push.object.x];
+  GpuObject obj = objects[drawObject(push)];
   vPosition = toWorldPoint(obj.model, inPosition);
   vNormal = toWorldNormal(obj.normalMatrix, inNormal);
   vUv = textureMode == kTextureMesh ? transformUv(obj.uvRow0, obj.uvRow1, inUv) : vec2(0.0);

@@ -5,4 +5,4 @@
 
 layout(location = 0) in vec3 inPosition;
 
-void main() { gl_Position = clipPosition(objects[push.object.x].model, inPosition); }
+void main() { gl_Position = clipPosition(objects[drawObject(push)].model, inPosition); }

@@ -8,8 +8,8 @@
 layout(location = 0) in vec3 vWorld;
 
 void main() {
-  GpuShadowView view = shadowViews[push.object.z];
+  GpuShadowView view = shadowViews[drawShadowView(push)];
   vec3 rel = vWorld - vec3(view.origin);
-  float distance = view.origin.w > 0.5 ? length(rel) : dot(rel, vec3(view.axis));
-  gl_FragDepth = clamp(distance * view.axis.w, 0.0, 1.0);
+  float distance = shadowViewIsPerspective(view) ? length(rel) : dot(rel, vec3(view.axis));
+  gl_FragDepth = clamp(distance * shadowViewDepthScale(view), 0.0, 1.0);
 }

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Declares every shared block so that tests/test_layout.cpp can compare glslang's reflection of
-// their layouts with the C++ structs of engine/abi/shared_types.h.
+// Declares every shared block (frame.glsl: frame, objects, push; shadow.glsl: shadowViews; faces
+// here) so that tests/test_layout.cpp can compare glslang's reflection of their layouts with the
+// C++ structs of engine/abi/shared_types.h.
 #include "shadelab/frame.glsl"
 
 layout(local_size_x = 1) in;
@@ -11,5 +12,6 @@ layout(set = 0, binding = kBindingFaceColors, std430) buffer Out { vec4 result[]
 
 // Each block is used, so glslang reflects it (with --reflect-all-block-variables, every member).
 void main() {
-  result[0] = frame.eye + vec4(objects[0].offsets) + faces[0].center + vec4(push.object) + push.material.diffuse;
+  result[0] = frame.eye + vec4(objects[0].offsets) + faces[0].center + vec4(push.object) +
+              push.material.diffuse + shadowViews[0].origin;
 }

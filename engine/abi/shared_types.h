@@ -3,18 +3,17 @@
 // Those headers are written in the common subset of GLSL and C++; here they are compiled with
 // GLM types, once in float (sl::gpu: what is uploaded) and once in double (sl::gpud: what the
 // double-precision reference evaluates).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
 
+// The shared headers' functions (gpu_types.h: the accessors of packed fields) are inline in C++.
+#define SL_FN inline
+
 namespace sl::gpu {
-using uint = std::uint32_t;
-using vec2 = glm::vec2;
-using vec3 = glm::vec3;
-using vec4 = glm::vec4;
-using uvec4 = glm::uvec4;
-using mat3 = glm::mat3;
-using mat4 = glm::mat4;
+using real = float;
+#include "abi/glsl_prelude.h"
 #include "shadelab/config.h"
 #include "shadelab/gpu_types.h"
 } // namespace sl::gpu
@@ -24,16 +23,13 @@ using mat4 = glm::mat4;
 #undef SHADELAB_CONFIG_H
 #undef SHADELAB_GPU_TYPES_H
 namespace sl::gpud {
-using uint = std::uint32_t;
-using vec2 = glm::dvec2;
-using vec3 = glm::dvec3;
-using vec4 = glm::dvec4;
-using uvec4 = glm::uvec4;
-using mat3 = glm::dmat3;
-using mat4 = glm::dmat4;
+using real = double;
+#include "abi/glsl_prelude.h"
 #include "shadelab/config.h"
 #include "shadelab/gpu_types.h"
 } // namespace sl::gpud
+
+#undef SL_FN
 
 namespace sl::gpu {
 // std140/std430 layouts as glslang computes them (tests/test_layout.cpp compares with its

@@ -15,14 +15,14 @@
 #include "scene/primitives.h"
 #include "scene/transform.h"
 #include "shading/lighting.h"
+#include "shading/pack.h"
 
 namespace sl {
 
 namespace {
 
-// The shader's clamps (lighting.h), read from the very header the shaders include.
+// The shader's minimum light distance (guards.h), read from the very header the shaders include.
 const double kMinDistance = double(shading::kMinLightDistance);
-const double kMinDenominator = double(shading::kMinAttenuationDenominator);
 
 // Slack of the bound for float rounding (sums, interpolation, inversesqrt) and for pow, whose
 // Vulkan precision is about 3.3e-7·α relative near a base of 1 (pow is exp2(α·log2(b)) with
@@ -91,10 +91,9 @@ double distanceToBox(const glm::dvec3 &p, const Box &b) {
   return glm::length(d);
 }
 
+// The shaders' attenuation f (lighting.h attenuationFactor, its denominator clamped), in double.
 double maxAttenuation(const Light &light, double distance) {
-  const double d = std::max(distance, kMinDistance);
-  const glm::dvec3 a(light.attenuation);
-  return 1.0 / std::max(a.x + d * (a.y + d * a.z), kMinDenominator);
+  return shadingd::attenuationFactor(toDouble(packLight(light)), std::max(distance, kMinDistance));
 }
 
 // Pixels to leave out of the comparison: within one pixel of a coverage change in either image,

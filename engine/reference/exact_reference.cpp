@@ -328,7 +328,7 @@ void intersect(const MeshDesc &mesh, const Ray &ray, double tMax, Hit &hit) {
 }
 
 // Shadow rays: light i reaches p unless a surface lies between p (lifted off its surface) and
-// the light. Only lights that cast shadows (GpuLight.shadow.x > 0) are tested.
+// the light. Only lights that cast shadows (a lightShadowView) are tested.
 struct ShadowRays final : ShadowOracle {
   std::vector<ExactObject> objects;
   gpud::GpuFrame frame;
@@ -336,7 +336,7 @@ struct ShadowRays final : ShadowOracle {
       : objects(std::move(o)), frame(f) {}
 
   double visibility(std::uint32_t index, dvec3 p, dvec3 n, dvec3 l, double d) const override {
-    if (frame.lights[index].shadow.x < 0.5) return 1.0;
+    if (gpud::lightShadowView(frame.lights[index]) < 0) return 1.0;
     return blocked(p, n, l, d) ? 0.0 : 1.0;
   }
 
@@ -366,15 +366,16 @@ struct ShadowBand {
 
   double texelSize(std::uint32_t first, dvec3 p) const {
     gpu::GpuShadowView v = views[first];
-    if (v.origin.w > 1.5) { // a cube: the face that holds p (shadow.glsl cubeFace)
+    if (gpu::shadowViewIsCubeFace(v)) { // the face that holds p (shadow.glsl cubeFace)
       const dvec3 r = p - dvec3(v.origin), a = glm::abs(r);
       const std::uint32_t face = a.x >= a.y && a.x >= a.z ? (r.x > 0 ? 0 : 1)
                                  : a.y >= a.z             ? (r.y > 0 ? 2 : 3)
                                                           : (r.z > 0 ? 4 : 5);
       v = views[first + face];
     }
-    if (v.origin.w < 0.5) return v.params.x;
-    return v.params.x * std::max(glm::dot(p - dvec3(v.origin), dvec3(v.axis)), 0.0);
+    const double texel = gpu::shadowViewTexelSize(v);
+    if (!gpu::shadowViewIsPerspective(v)) return texel;
+    return texel * std::max(glm::dot(p - dvec3(v.origin), dvec3(v.axis)), 0.0);
   }
 
   bool at(dvec3 p, dvec3 n) const {
@@ -383,7 +384,8 @@ struct ShadowBand {
                         count = f.lightCounts.y + f.lightCounts.z + f.lightCounts.w;
     for (std::uint32_t i = first; i < first + count; ++i) {
       const gpud::GpuLight &light = f.lights[i];
-      if (light.shadow.x < 0.5) continue;
+      const int firstView = gpud::lightShadowView(light);
+      if (firstView < 0) continue;
       const bool directional = i < first + f.lightCounts.y;
       auto toLight = [&](dvec3 q, double &d) {
         if (directional) {
@@ -399,7 +401,7 @@ struct ShadowBand {
       const double ndotl = glm::dot(n, l);
       if (ndotl <= 1e-6) continue; // unlit by it anyway: no shadow edge to see
       const bool lit = !rays.blocked(p, n, l, d);
-      const double w = texels * texelSize(std::uint32_t(light.shadow.x) - 1, p);
+      const double w = texels * texelSize(std::uint32_t(firstView), p);
       const dvec3 t1 =
           glm::normalize(glm::cross(l, std::abs(l.y) < 0.9 ? dvec3(0, 1, 0) : dvec3(1, 0, 0)));
       const dvec3 t2 = glm::cross(l, t1);
@@ -427,7 +429,7 @@ struct Renderer {
   // What a ray that hits nothing sees: the sky where the scene has an environment, else the
   // background colour.
   dvec3 miss(double fx, double fy) const {
-    if (frame.environment.horizon.w < 0.5) return background;
+    if (!gpud::environmentPresent(frame.environment)) return background;
     const double x = fx / width * 2.0 - 1.0, y = fy / height * 2.0 - 1.0;
     const glm::dvec4 nearH = clipToWorld * glm::dvec4(x, y, 0.0, 1.0);
     const glm::dvec4 farH = clipToWorld * glm::dvec4(x, y, 1.0, 1.0);

@@ -385,8 +385,7 @@ glm::vec3 pixelTexel(const ScreenTriangle &t, const ObjectData &obj, int px, int
   auto linear = [&](glm::vec2 d) {
     return glm::vec2(r0.x * d.x + r0.y * d.y, r1.x * d.x + r1.y * d.y);
   };
-  const glm::vec2 transformed(glm::dot(glm::vec2(r0), uv) + r0.z,
-                              glm::dot(glm::vec2(r1), uv) + r1.z);
+  const glm::vec2 transformed = gpu::transformUv(r0, r1, uv);
   const float lod = textureLodFromDerivatives(tex.texture, linear(dx), linear(dy));
   return glm::vec3(sampleTexture(tex.texture, tex.sampler, transformed, lod));
 }
@@ -449,10 +448,9 @@ void computeVertices(ObjectData &obj, std::uint32_t begin, std::uint32_t end, co
       w.colour = terms.modulated;
       w.added = terms.added;
     }
-    const glm::vec4 r0 = obj.uvRows[0], r1 = obj.uvRows[1];
-    w.uv = obj.textureMode == gpu::kTextureMesh ? glm::vec2(glm::dot(glm::vec2(r0), v.uv) + r0.z,
-                                                            glm::dot(glm::vec2(r1), v.uv) + r1.z)
-                                                : glm::vec2(0.0f);
+    w.uv = obj.textureMode == gpu::kTextureMesh
+               ? gpu::transformUv(obj.uvRows[0], obj.uvRows[1], v.uv)
+               : glm::vec2(0.0f);
     w.proxy = obj.textureMode == gpu::kTextureProxy
                   ? glm::vec3(obj.proxyFromObject * glm::vec4(v.position, 1.0f))
                   : glm::vec3(0.0f);
@@ -471,9 +469,8 @@ void computeFaceColours(ObjectData &obj, const std::vector<gpu::GpuFace> &faces,
                          ? mapping::centroidUv(
                                obj.proxy, glm::vec3(obj.proxyFromObject *
                                                     glm::vec4(glm::vec3(faces[i].center), 1.0f)))
-                         : glm::vec2(faces[i].center.w, faces[i].normal.w);
-      const glm::vec4 r0 = obj.uvRows[0], r1 = obj.uvRows[1];
-      uv = glm::vec2(glm::dot(glm::vec2(r0), uv) + r0.z, glm::dot(glm::vec2(r1), uv) + r1.z);
+                         : gpu::faceCentroidUv(faces[i]);
+      uv = gpu::transformUv(obj.uvRows[0], obj.uvRows[1], uv);
       m = shading::texturedMaterial(
           m, glm::vec3(sampleTexture(obj.texture->texture, obj.texture->sampler, uv, 0.0f)));
     }

@@ -1,7 +1,10 @@
 #include "render/renderer.h"
 
+#include <cstdlib>
+
 #include <fmt/format.h>
 
+#include "core/log.h"
 #include "gpu/descriptors.h"
 #include "gpu/pipeline.h"
 #include "gpu/shaders.h"
@@ -59,6 +62,24 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecShininess), k.shininess}};
 }
 
+// The module of `file` that the key's pipeline uses: the production one, or for naive bits the
+// negative-control variant, loaded on first use. That file is built with the production one, so
+// a missing one is a broken build, not an expected failure.
+VkShaderModule shaderModule(Renderer &r, const PipelineVariantKey &key, const std::string &file) {
+  if (key.naive == 0) return r.shaders.at(file);
+  auto [it, inserted] = r.controlShaders.try_emplace(file, VK_NULL_HANDLE);
+  if (inserted) {
+    Result<std::vector<std::uint32_t>> code =
+        loadSpirv(r.shaderDirectory / (file + ".controls.spv"));
+    if (!code) {
+      log::error("{}", code.error().message);
+      std::abort();
+    }
+    it->second = createShaderModule(*r.context, *code);
+  }
+  return it->second;
+}
+
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
   constexpr const char *proxies[] = {"plane", "cylinder", "sphere", "box"};
   if (k.kind == PipelineKind::Shadow) return "shadow (depth only)";
@@ -112,6 +133,7 @@ Result<Renderer> createRenderer(const GpuContext &c) {
   if (!dir) return dir.error();
   Renderer r;
   r.context = &c;
+  r.shaderDirectory = *dir;
   for (const char *file : kShaderFiles) {
     Result<std::vector<std::uint32_t>> code = loadSpirv(*dir / (std::string(file) + ".spv"));
     if (!code) {
@@ -139,6 +161,7 @@ void destroyRenderer(Renderer &r) {
   for (auto &[key, p] : r.graphicsPipelines) vkDestroyPipeline(c.device, p, nullptr);
   for (auto &[key, p] : r.flatComputePipelines) vkDestroyPipeline(c.device, p, nullptr);
   for (auto &[name, m] : r.shaders) vkDestroyShaderModule(c.device, m, nullptr);
+  for (auto &[name, m] : r.controlShaders) vkDestroyShaderModule(c.device, m, nullptr);
   destroyStatisticsQuery(c, r.statistics);
   destroyTimestampPool(c, r.timestamps);
   destroyFrameCommands(c, r.frame);
@@ -163,39 +186,40 @@ VkPipeline graphicsPipeline(Renderer &r, const PipelineVariantKey &key) {
                        .uv = std::uint32_t(offsetof(Vertex, uv))};
   switch (key.kind) {
   case PipelineKind::Flat:
-    desc.vertexShader = r.shaders.at("flat.vert"); // pulls its vertices from storage buffers
-    desc.fragmentShader = r.shaders.at("flat.frag");
+    desc.vertexShader =
+        shaderModule(r, key, "flat.vert"); // pulls its vertices from storage buffers
+    desc.fragmentShader = shaderModule(r, key, "flat.frag");
     desc.vertexInputs = 0;
     break;
   case PipelineKind::Sky:
-    desc.vertexShader = r.shaders.at("sky.vert");
-    desc.fragmentShader = r.shaders.at("sky.frag");
+    desc.vertexShader = shaderModule(r, key, "sky.vert");
+    desc.fragmentShader = shaderModule(r, key, "sky.frag");
     desc.vertexInputs = 0;
     desc.cullMode = VK_CULL_MODE_NONE;
     desc.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL; // only where depth is still the cleared 1
     desc.depthWrite = false;
     break;
   case PipelineKind::Shadow:
-    desc.vertexShader = r.shaders.at("shadow.vert");
-    desc.fragmentShader = r.shaders.at("shadow.frag");
+    desc.vertexShader = shaderModule(r, key, "shadow.vert");
+    desc.fragmentShader = shaderModule(r, key, "shadow.frag");
     desc.vertexInputs = kVertexPosition;
     desc.depthFormat = kShadowMapFormat;
 
     desc.cullMode = VK_CULL_MODE_NONE; // open meshes cast shadows from both sides
     break;
   case PipelineKind::Constant:
-    desc.vertexShader = r.shaders.at("position.vert");
-    desc.fragmentShader = r.shaders.at("constant.frag");
+    desc.vertexShader = shaderModule(r, key, "position.vert");
+    desc.fragmentShader = shaderModule(r, key, "constant.frag");
     desc.vertexInputs = kVertexPosition;
     break;
   case PipelineKind::Gouraud:
-    desc.vertexShader = r.shaders.at("gouraud.vert");
-    desc.fragmentShader = r.shaders.at("gouraud.frag");
+    desc.vertexShader = shaderModule(r, key, "gouraud.vert");
+    desc.fragmentShader = shaderModule(r, key, "gouraud.frag");
     desc.vertexInputs = kVertexPosition | kVertexNormal | kVertexUv;
     break;
   case PipelineKind::Phong:
-    desc.vertexShader = r.shaders.at("phong.vert");
-    desc.fragmentShader = r.shaders.at("phong.frag");
+    desc.vertexShader = shaderModule(r, key, "phong.vert");
+    desc.fragmentShader = shaderModule(r, key, "phong.frag");
     desc.vertexInputs = kVertexPosition | kVertexNormal | kVertexUv;
     break;
   }
@@ -214,7 +238,7 @@ VkPipeline flatComputePipeline(Renderer &r, PipelineVariantKey key) {
     return it->second;
   PipelineFeedback fb;
   VkPipeline p =
-      createComputePipeline(*r.context, r.shaders.at("flat_faces.comp"), r.pipelineLayout,
+      createComputePipeline(*r.context, shaderModule(r, key, "flat_faces.comp"), r.pipelineLayout,
                             specialization(key), r.pipelineCache.cache, &fb);
   r.creations.push_back({variantName(key, "-faces"), fb.milliseconds, fb.cacheHit});
   r.flatComputePipelines[key] = p;

@@ -4,6 +4,7 @@
 // frame's command buffer and its queries. One renderer per context; two renderers in one process
 // are independent (no globals).
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <tuple>
@@ -11,6 +12,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "abi/negative_controls.h"
 #include "core/result.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -38,8 +40,9 @@ struct PipelineVariantKey {
   PipelineKind kind;
   LightCounts lights;
   SpecularModel specular;
-  VkFormat colorFormat;      // VK_FORMAT_UNDEFINED for the flat compute pass
-  std::uint32_t naive = 0;   // gpu::kNaive* bits: negative-control variants (tests only)
+  VkFormat colorFormat; // VK_FORMAT_UNDEFINED for the flat compute pass
+  // gpu::kNaive* bits: negative-control variants (tests only), made from the control SPIR-V.
+  std::uint32_t naive = 0;
   std::uint32_t samples = 1; // MSAA samples of the target
   bool environment = false;  // the material reflects or refracts the scene's environment
   std::uint32_t texture = gpu::kTextureNone; // gpu::kTexture*: how the material is textured
@@ -73,7 +76,11 @@ struct Renderer {
   VkDescriptorSetLayout textureSetLayout = VK_NULL_HANDLE; // set 1: the material texture
   VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
   PipelineCache pipelineCache;                   // persisted on disk (gpu/pipeline_cache.h)
+  std::filesystem::path shaderDirectory;         // where the SPIR-V was found
   std::map<std::string, VkShaderModule> shaders; // by file name, e.g. "phong.frag"
+  // The negative-control modules (NAME.controls.spv) by the same names, loaded on first use by a
+  // pipeline with naive bits.
+  std::map<std::string, VkShaderModule> controlShaders;
   std::map<PipelineVariantKey, VkPipeline> graphicsPipelines;
   std::map<PipelineVariantKey, VkPipeline> flatComputePipelines;
   std::vector<PipelineCreation> creations;

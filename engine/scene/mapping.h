@@ -12,32 +12,6 @@
 #include "scene/mesh.h"
 #include "scene/scene.h"
 
-#define SL_FN inline
-
-namespace sl::mapping {
-using uint = std::uint32_t;
-using real = float;
-using vec2 = glm::vec2;
-using vec3 = glm::vec3;
-using glm::max, std::abs, std::sqrt;
-// GLSL's two-argument atan(y, x) is C's atan2.
-inline real atan(real y, real x) { return std::atan2(y, x); }
-#include "shadelab/mapping.h"
-} // namespace sl::mapping
-
-#undef SHADELAB_MAPPING_H
-namespace sl::mappingd {
-using uint = std::uint32_t;
-using real = double;
-using vec2 = glm::dvec2;
-using vec3 = glm::dvec3;
-using glm::max, std::abs, std::sqrt;
-inline real atan(real y, real x) { return std::atan2(y, x); }
-#include "shadelab/mapping.h"
-} // namespace sl::mappingd
-
-#undef SL_FN
-
 namespace sl {
 
 // The proxy's canonical frame, the space every function of shaders/include/shadelab/mapping.h
@@ -82,3 +56,21 @@ glm::vec2 mappingUv(const Mapping &mapping, glm::vec3 p, glm::vec3 n);
 void applyMapping(Mesh &mesh, const Mapping &mapping);
 
 } // namespace sl
+
+// The shared S-mapping formulas, in float and in double.
+#define SL_FN inline
+
+namespace sl::mapping {
+using real = float;
+#include "abi/glsl_prelude.h"
+#include "shadelab/mapping.h"
+} // namespace sl::mapping
+
+#undef SHADELAB_MAPPING_H
+namespace sl::mappingd {
+using real = double;
+#include "abi/glsl_prelude.h"
+#include "shadelab/mapping.h"
+} // namespace sl::mappingd
+
+#undef SL_FN

@@ -49,10 +49,9 @@ inline glm::dvec3 sampleEnvironmentImage(const CpuTexture *image, glm::dvec2 uv)
 #define SL_NUM_POINT frame.gpu.lightCounts.z
 #define SL_NUM_SPOT frame.gpu.lightCounts.w
 #define SL_AMBIENT_SUM vec3(frame.gpu.ambientSum)
-#define SL_SPECULAR_MODEL(m) uint(m.diffuse.w)
+#define SL_SPECULAR_MODEL(m) materialSpecularModel(m)
 // The float reference raises α as the GPU's pipelines do; the exact one always calls pow.
-#define SL_SHININESS(m) compiledShininess(m.ambient.w)
-#define SL_NAIVE 0u // the CPU reference is always the guarded model
+#define SL_SHININESS(m) compiledShininess(materialShininess(m))
 #define SL_LIGHTS_ARGS , frame
 #define SL_SHADOW(i, p, n, l, ndotl, d)                                                            \
   (frame.shadow                                                                                    \
@@ -62,21 +61,19 @@ inline glm::dvec3 sampleEnvironmentImage(const CpuTexture *image, glm::dvec2 uv)
 #define SL_ENVIRONMENT_IMAGE(uv)                                                                   \
   vec3(sampleEnvironmentImage(frame.environmentImage, glm::dvec2(uv)))
 // The same condition the renderer turns into the pipeline's specialization constant.
-#define SL_ENVIRONMENT_ON(m)                                                                       \
-  (frame.gpu.environment.horizon.w > real(0.5) && (m.effects.x > real(0) || m.effects.y > real(0)))
+#define SL_ENVIRONMENT_ON(m) (environmentPresent(frame.gpu.environment) && materialHasEffects(m))
 
 namespace sl::shading {
 using namespace sl::gpu;
 using real = float;
+#include "abi/glsl_prelude.h"
 using ShadingFrame = ShadingFrameOf<GpuFrame>;
-using glm::clamp, glm::dot, glm::floor, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow,
-    glm::reflect, glm::refract, std::sqrt;
-inline real atan(real y, real x) { return std::atan2(y, x); } // GLSL's two-argument atan
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
 #include "shadelab/environment.h"
 } // namespace sl::shading
 
+#undef SHADELAB_GUARDS_H
 #undef SHADELAB_LIGHTING_H
 #undef SHADELAB_SURFACE_H
 #undef SHADELAB_ENVIRONMENT_H
@@ -85,10 +82,8 @@ inline real atan(real y, real x) { return std::atan2(y, x); } // GLSL's two-argu
 namespace sl::shadingd {
 using namespace sl::gpud;
 using real = double;
+#include "abi/glsl_prelude.h"
 using ShadingFrame = ShadingFrameOf<GpuFrame>; // the exact reference has no image environments
-using glm::clamp, glm::dot, glm::floor, glm::inversesqrt, glm::max, glm::min, glm::mix, glm::pow,
-    glm::reflect, glm::refract, std::sqrt;
-inline real atan(real y, real x) { return std::atan2(y, x); }
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
 #include "shadelab/environment.h"
@@ -104,7 +99,6 @@ inline real atan(real y, real x) { return std::atan2(y, x); }
 #undef SL_AMBIENT_SUM
 #undef SL_SPECULAR_MODEL
 #undef SL_SHININESS
-#undef SL_NAIVE
 #undef SL_LIGHTS_ARGS
 #undef SL_SHADOW
 #undef SL_ENVIRONMENT

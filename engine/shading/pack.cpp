@@ -30,28 +30,30 @@ LightCounts countLights(const Scene &scene) {
 
 gpu::GpuLight packLight(const Light &light) {
   gpu::GpuLight g{};
-  g.position = glm::vec4(light.position, light.attenuation.x);
-  // cos(cutoff) in .w. A cutoff of 180° must admit every direction, including spotDot = −1 − ε
-  // from rounding, so it is stored below −1.
+  g.position = glm::vec4(light.position, 0.0f);
+  g.direction = glm::vec4(light.direction, 0.0f);
+  g.ambient = glm::vec4(light.ambient, 0.0f);
+  g.diffuse = glm::vec4(light.diffuse, 0.0f);
+  g.specular = glm::vec4(light.specular, 0.0f);
+  g = gpu::withLightAttenuation(g, light.attenuation);
+  // A cutoff of 180° must admit every direction, including spotDot = −1 − ε from rounding, so
+  // its cosine is stored below −1.
   const float cosCutoff = light.cutoffDegrees >= 180.0f
                               ? -2.0f
                               : float(std::cos(double(light.cutoffDegrees) * M_PI / 180.0));
-  g.direction = glm::vec4(light.direction, cosCutoff);
-  g.ambient = glm::vec4(light.ambient, light.exponent);
-  g.diffuse = glm::vec4(light.diffuse, light.attenuation.y);
-  g.specular = glm::vec4(light.specular, light.attenuation.z);
-  return g;
+  return gpu::withLightSpot(g, cosCutoff, light.exponent);
 }
 
 gpu::GpuMaterial packMaterial(const Material &material) {
   gpu::GpuMaterial g{};
-  g.ambient = glm::vec4(material.ambient, material.shininess);
-  g.diffuse = glm::vec4(material.diffuse, float(std::uint32_t(material.specularModel)));
+  g.ambient = glm::vec4(material.ambient, 0.0f);
+  g.diffuse = glm::vec4(material.diffuse, 0.0f);
   g.specular = glm::vec4(material.specular, 0.0f);
-  g.effects = glm::vec4(material.reflect, material.refractAmount, material.ior,
-                        material.fresnel ? 1.0f : 0.0f);
   g.emissive = glm::vec4(material.emissive, 0.0f);
-  return g;
+  g = gpu::withMaterialShininess(g, material.shininess);
+  g = gpu::withMaterialSpecularModel(g, std::uint32_t(material.specularModel));
+  return gpu::withMaterialEffects(g, material.reflect, material.refractAmount, material.ior,
+                                  material.fresnel);
 }
 
 std::array<glm::vec4, 2> packUvTransform(const TextureRef &t) {
@@ -70,17 +72,19 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   for (const Light &l : scene.lights) ambient += l.ambient;
   f.ambientSum = glm::vec4(ambient, 0.0f);
   const Environment &env = scene.environment;
-  const bool image = env.type == EnvironmentType::Image;
-  f.environment.zenith = glm::vec4(env.zenith, image ? 1.0f : 0.0f);
-  f.environment.horizon = glm::vec4(env.horizon, env.enabled ? 1.0f : 0.0f);
-  f.environment.ground = glm::vec4(env.ground, image ? env.intensity : 0.0f);
+  f.environment.zenith = glm::vec4(env.zenith, 0.0f);
+  f.environment.horizon = glm::vec4(env.horizon, 0.0f);
+  f.environment.ground = glm::vec4(env.ground, 0.0f);
+  f.environment = gpu::withEnvironmentPresent(f.environment, env.enabled);
+  if (env.type == EnvironmentType::Image)
+    f.environment = gpu::withEnvironmentImage(f.environment, env.intensity);
   f.invViewProj = glm::inverse(viewProj);
   const ShadowLayout shadows = shadowLayout(scene);
   std::uint32_t next = 0;
   for (std::uint32_t index : packedLightOrder(scene)) {
     if (next >= gpu::kMaxLights) break;
-    f.lights[next] = packLight(scene.lights[index]);
-    f.lights[next].shadow.x = float(shadows.firstView[next] + 1);
+    f.lights[next] =
+        gpu::withLightShadowView(packLight(scene.lights[index]), shadows.firstView[next]);
     ++next;
   }
   return f;
@@ -98,10 +102,11 @@ std::vector<std::uint32_t> packedLightOrder(const Scene &scene) {
 
 namespace {
 glm::dvec4 d(glm::vec4 v) { return glm::dvec4(v); }
+} // namespace
+
 gpud::GpuLight toDouble(const gpu::GpuLight &l) {
   return {d(l.position), d(l.direction), d(l.ambient), d(l.diffuse), d(l.specular), d(l.shadow)};
 }
-} // namespace
 
 gpud::GpuMaterial toDouble(const gpu::GpuMaterial &m) {
   return {d(m.ambient), d(m.diffuse), d(m.specular), d(m.effects), d(m.emissive)};

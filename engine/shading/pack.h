@@ -42,5 +42,6 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj);
 // The same values in double precision, for the exact reference.
 gpud::GpuFrame toDouble(const gpu::GpuFrame &frame);
 gpud::GpuMaterial toDouble(const gpu::GpuMaterial &material);
+gpud::GpuLight toDouble(const gpu::GpuLight &light);
 
 } // namespace sl

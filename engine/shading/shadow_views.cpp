@@ -94,21 +94,20 @@ gpu::GpuShadowView orthographicView(const Light &l, const Bounds &b, std::uint32
   gpu::GpuShadowView v{};
   v.viewProj = proj * view;
   v.origin = glm::vec4(eye + axis * nearD, 0.0f);
-  v.axis = glm::vec4(axis, 1.0f / (farD - nearD));
-  v.params.x = extent / float(res);
-  return v;
+  v.axis = glm::vec4(axis, 0.0f);
+  return gpu::withShadowViewProjection(v, gpu::kShadowViewOrthographic, 1.0f / (farD - nearD),
+                                       extent / float(res));
 }
 
 gpu::GpuShadowView perspectiveView(glm::vec3 eye, glm::vec3 axis, glm::vec3 up, float tanHalf,
-                                   float farD, std::uint32_t res, float kind) {
+                                   float farD, std::uint32_t res, std::uint32_t kind) {
   // Depth is written by shadow.frag as distance / far; the near plane only clips.
   const glm::mat4 proj = glm::perspectiveRH_ZO(2.0f * std::atan(tanHalf), 1.0f, farD * 1e-4f, farD);
   gpu::GpuShadowView v{};
   v.viewProj = proj * glm::lookAtRH(eye, eye + axis, up);
-  v.origin = glm::vec4(eye, kind);
-  v.axis = glm::vec4(axis, 1.0f / farD);
-  v.params.x = 2.0f * tanHalf / float(res);
-  return v;
+  v.origin = glm::vec4(eye, 0.0f);
+  v.axis = glm::vec4(axis, 0.0f);
+  return gpu::withShadowViewProjection(v, kind, 1.0f / farD, 2.0f * tanHalf / float(res));
 }
 
 } // namespace
@@ -134,21 +133,19 @@ fitShadowViews(const Scene &scene, const ShadowLayout &layout, const Bounds &bou
       const glm::vec3 axis = glm::normalize(l.direction);
       const float tanHalf =
           std::tan(glm::radians(std::max(l.cutoffDegrees, 0.5f))) * widen(res, radius);
-      views[first] = perspectiveView(l.position, axis, upFor(axis), tanHalf, farD, res, 1.0f);
+      views[first] = perspectiveView(l.position, axis, upFor(axis), tanHalf, farD, res,
+                                     gpu::kShadowViewPerspective);
     } else {
       // Cube faces in cubeFace's order (shadow.glsl): +x, −x, +y, −y, +z, −z.
       const glm::vec3 axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
       for (std::uint32_t f = 0; f < gpu::kCubeShadowViews; ++f)
         views[first + f] = perspectiveView(l.position, axes[f], upFor(axes[f]), widen(res, radius),
-                                           farD, res, 2.0f);
+                                           farD, res, gpu::kShadowViewCubeFace);
     }
-    for (std::uint32_t f = 0; f < (cubeShadows(l) ? gpu::kCubeShadowViews : 1u); ++f) {
-      views[first + f].params.y = l.shadows.bias;
-      views[first + f].params.z = l.shadows.slopeBias;
-      views[first + f].params.w = radius;
-      views[first + f].offsets.x = l.shadows.normalOffset;
-    }
+    for (std::uint32_t f = 0; f < (cubeShadows(l) ? gpu::kCubeShadowViews : 1u); ++f)
+      views[first + f] = gpu::withShadowViewFilter(
+          views[first + f], l.shadows.bias, l.shadows.slopeBias, radius, l.shadows.normalOffset);
   }
   return views;
 }

@@ -15,7 +15,7 @@ const uint kLightDirectional = 1u;
 const uint kLightPoint = 2u;
 const uint kLightSpot = 3u;
 
-// Specular models (GpuMaterial.diffuse.w).
+// Specular models (materialSpecularModel, gpu_types.h).
 const uint kSpecularPhong = 0u; // (r·o)^α with r = 2n(l·n) − l
 const uint kSpecularBlinn = 1u; // (n·h)^α with h = normalize(l + o)
 
@@ -68,27 +68,19 @@ const int kSpecNumDirectional = 1;
 const int kSpecNumPoint = 2;
 const int kSpecNumSpot = 3;
 const int kSpecSpecularModel = 4; // kSpecularPhong or kSpecularBlinn
-const int kSpecEnvironment = 6;   // 1: the material reflects or refracts a present environment
-const int kSpecNaive = 5;   // kNaive* bits: deliberately unguarded variants (negative controls)
-const int kSpecTexture = 7; // kTexture*: how the material is textured
+// Id 5 is the test-only kSpecNaive of the negative controls (controls/negative_controls.h).
+const int kSpecEnvironment = 6; // 1: the material reflects or refracts a present environment
+const int kSpecTexture = 7;     // kTexture*: how the material is textured
 const int kSpecProxy = 8;   // kTextureProxy only: the proxy surface (kProxy* in mapping.h)
 // Bit i: light i of the light array casts shadows (i < 31); bit 31 (kShadowLightsBeyond): some
 // light at index ≥ 31 does, and those are told apart at run time. The shadow test is compiled in
 // only for the lights whose bit is set: the light loops unroll, so the others have no shadow code.
 const int kSpecShadows = 9;
 // The material's shininess α when it is an integer in [0, 255] (raised by repeated squaring,
-// lighting.h powInteger), else kShininessAtRunTime (pow with the material's α).
+// guards.h powInteger), else kShininessAtRunTime (pow with the material's α).
 const int kSpecShininess = 10;
 const uint kShininessAtRunTime = 4096u;
 const uint kShadowLightsBeyond = 0x80000000u;
-
-// Negative controls for the hard-case checker (docs/robustness.md): pipelines built with these
-// bits drop one guard each, so the tests can prove the checker catches the failure it guards
-// against. Never used for normal rendering; the CPU reference is always guarded.
-const uint kNaiveUnguardedPow = 1u;    // pow(r·o, α) with no clamp or select
-const uint kNaiveNoRenormalize = 2u;   // Phong: the interpolated normal used as it is
-const uint kNaiveNoDistanceClamp = 4u; // attenuation: no minimum distance, no denominator clamp
-const uint kNaiveHalfRangeAngle = 8u;  // per-fragment mapping: the lecture's u = acos(x/r)/2π
 
 // Workgroup size of the flat-shading compute pass (one invocation per triangle).
 const uint kFlatWorkgroupSize = 64u;

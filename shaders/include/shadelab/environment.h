@@ -40,29 +40,30 @@ SL_FN vec2 equirectUv(vec3 d) {
   return vec2(u, v);
 }
 
-// What the environment sends from direction d: the procedural sky, or the image (zenith.w = 1)
-// scaled by its intensity (ground.w). The includer's SL_ENVIRONMENT_IMAGE(uv) samples the image.
+// What the environment sends from direction d: the procedural sky, or the image scaled by its
+// intensity. The includer's SL_ENVIRONMENT_IMAGE(uv) samples the image.
 SL_FN vec3 environmentRadiance(vec3 d SL_LIGHTS_PARAMS) {
   GpuEnvironment env = SL_ENVIRONMENT;
-  if (env.zenith.w > real(0.5)) return SL_ENVIRONMENT_IMAGE(equirectUv(d)) * env.ground.w;
+  if (environmentIsImage(env))
+    return SL_ENVIRONMENT_IMAGE(equirectUv(d)) * environmentImageScale(env);
   return skyRadiance(env, d);
 }
 
 SL_FN vec3 applyEnvironment(GpuMaterial m, vec3 n, vec3 o, vec3 c SL_LIGHTS_PARAMS) {
   vec3 v = -o;
   vec3 r = reflect(v, n);
-  real ior = max(m.effects.z, real(1e-3));
+  real ior = max(materialIor(m), real(1e-3));
   vec3 t = refract(v, n, real(1) / ior);
   // refract returns the zero vector on total internal reflection.
   vec3 refracted = dot(t, t) > real(0) ? environmentRadiance(safeNormalize(t, r) SL_LIGHTS_ARGS)
                                        : environmentRadiance(r SL_LIGHTS_ARGS);
-  c = mix(c, refracted, m.effects.y);
+  c = mix(c, refracted, materialRefract(m));
   real f0 = (ior - real(1)) / (ior + real(1));
   f0 = f0 * f0;
   real cosine = clamp(dot(n, o), real(0), real(1));
   real k = real(1) - cosine;
   real schlick = f0 + (real(1) - f0) * (k * k * k * k * k);
-  real kr = m.effects.x * (m.effects.w > real(0.5) ? schlick : real(1));
+  real kr = materialReflect(m) * (materialFresnel(m) ? schlick : real(1));
   return mix(c, environmentRadiance(r SL_LIGHTS_ARGS), kr);
 }
 

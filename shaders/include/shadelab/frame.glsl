@@ -14,10 +14,8 @@ layout(constant_id = kSpecNumPoint) const uint numPoint = 0u;
 layout(constant_id = kSpecNumSpot) const uint numSpot = 0u;
 // The material's specular model: one model's code per pipeline, no per-pixel branch.
 layout(constant_id = kSpecSpecularModel) const uint specularModel = kSpecularPhong;
-// The material's shininess, when an integer the pipeline compiles in (lighting.h powInteger).
+// The material's shininess, when an integer the pipeline compiles in (guards.h powInteger).
 layout(constant_id = kSpecShininess) const uint shininessConstant = kShininessAtRunTime;
-// Negative-control variants only (config.h kNaive*); 0 in every normal pipeline.
-layout(constant_id = kSpecNaive) const uint naiveFlags = 0u;
 // 1 when the material reflects or refracts the scene's environment (environment.h).
 layout(constant_id = kSpecEnvironment) const uint environmentOn = 0u;
 
@@ -63,22 +61,21 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 #define SL_AMBIENT_SUM vec3(frame.ambientSum)
 #define SL_SPECULAR_MODEL(m) specularModel
 #define SL_SHININESS(m) shininessConstant
-#define SL_NAIVE naiveFlags
 #define SL_LIGHTS_ARGS
 #define SL_SHADOW(i, p, n, l, ndotl, d) (castsShadows(i) ? shadowVisibility(i, p, n, ndotl) : 1.0)
 #include "shadelab/shadow.glsl"
 #define SL_ENVIRONMENT frame.environment
 #define SL_ENVIRONMENT_ON(m) (environmentOn != 0u)
 #define SL_ENVIRONMENT_IMAGE(uv) textureLod(environmentMap, uv, 0.0).rgb
+// The control SPIR-V (*.controls.spv, compiled with -DSL_NEGATIVE_CONTROLS) only: the guards
+// again, with the checker's negative-control switches (test-only, docs/robustness.md).
+#ifdef SL_NEGATIVE_CONTROLS
+#include "controls/negative_controls.glsl"
+#endif
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"
 #include "shadelab/environment.h"
 #include "shadelab/mapping.h"
-
-// The texture's scale, rotation and offset (GpuObject.uvRow0/1) applied to a UV.
-vec2 transformUv(vec4 row0, vec4 row1, vec2 uv) {
-  return vec2(dot(row0.xy, uv) + row0.z, dot(row1.xy, uv) + row1.z);
-}
 
 vec4 clipPosition(mat4 model, vec3 objectPosition) {
   return frame.viewProj * vec4(toWorldPoint(model, objectPosition), 1.0);

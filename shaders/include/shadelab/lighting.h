@@ -16,7 +16,8 @@
 //
 // All vectors are in world space. n: unit surface normal; o: unit vector from the surface point to
 // the eye; l: unit vector from the surface point to the light. Every edge case that GLSL leaves
-// undefined is defined here with selects, never by multiplying with a mask (NaN·0 = NaN); see
+// undefined is defined by a guard of guards.h (specularPower, facingSelect, the distance and
+// denominator clamps), with selects, never by multiplying with a mask (NaN·0 = NaN); see
 // docs/robustness.md.
 //
 // The includer provides:
@@ -29,7 +30,6 @@
 //                      constant in GLSL, so each pipeline holds one model's code)
 //   SL_SHININESS(m)    compiledShininess(α) of material m, compiled into the pipeline on the GPU
 //                      (kSpecShininess), or kShininessAtRunTime for pow(b, α)
-//   SL_NAIVE           kNaive* bits (config.h) of the negative-control variants; 0 in C++
 //   SL_SHADOW(i, p, n, l, ndotl, d)  the fraction of light i (array index) that reaches p, unit
 //                      normal n, from unit direction l at distance d (0: directional): the shadow
 //                      map test on the GPU (shadow.glsl), a shadow ray in the exact reference.
@@ -41,18 +41,7 @@
 #ifndef SL_SHADOW
 #define SL_SHADOW(i, p, n, l, ndotl, d) real(1)
 #endif
-
-// Distances below this (scene units) are treated as this: a light exactly on the surface stays
-// finite. Attenuation denominators are clamped to at least kMinAttenuationDenominator.
-const real kMinLightDistance = real(1e-4);
-const real kMinAttenuationDenominator = real(1e-8);
-
-// v / |v|, or `fallback` when |v|² is too small to normalise (zero or cancelling normals, the eye
-// on the surface).
-SL_FN vec3 safeNormalize(vec3 v, vec3 fallback) {
-  real len2 = dot(v, v);
-  return len2 > real(1e-20) ? v * inversesqrt(len2) : fallback;
-}
+#include "shadelab/guards.h"
 
 // What a pipeline compiles in for shininess α (kSpecShininess): an integer α in [0, 255] itself,
 // any other α kShininessAtRunTime.
@@ -62,61 +51,28 @@ SL_FN uint compiledShininess(real shininess) {
              : kShininessAtRunTime;
 }
 
-// b^e by repeated squaring. With e a constant the loop folds to the few multiplies e's bits need
-// (5 for e = 32), where pow's exp2(e·log2 b) costs lavapipe a quarter of Phong's lighting.
-// Within a few ulps of pow for b in (0, 1].
-SL_FN real powInteger(real b, uint e) {
-  real r = real(1);
-  for (uint k = 0u; k < 8u; ++k) {
-    if (((e >> k) & 1u) != 0u) r *= b;
-    b *= b;
-  }
-  return r;
-}
-
-// base^α for the specular term. base ≤ 0 gives 0 (no pow of a negative: NaN); α = 0 gives 1 where
-// base > 0 and 0 elsewhere (no 0^0); base is clamped to 1 so that |n| > 1 cannot overshoot.
-// `compiled` is compiledShininess(α), or kShininessAtRunTime.
-SL_FN real specularPower(real base, real shininess, uint compiled) {
-  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return pow(base, shininess);
-  real b = min(base, real(1));
-  if (compiled != kShininessAtRunTime) return b > real(0) ? powInteger(b, compiled) : real(0);
-  // min: Vulkan allows pow(b < 1, huge α) to exceed 1 by 2^(α·2⁻²¹) (1.0033 at α = 1e4).
-  return b > real(0) ? min(pow(b, shininess), real(1)) : real(0);
-}
-
-// The specular factor (r·o)^α (Phong) or (n·h)^α (Blinn); 0 where the light is behind the
-// surface (n·l ≤ 0), so no highlight leaks onto the unlit side.
+// The base of the specular factor: r·o (Phong) or n·h with h = normalize(l + o) (Blinn), raised
+// to α by specularPower.
 SL_FN real specularBase(uint model, vec3 n, vec3 l, vec3 o, real ndotl, real ndoto) {
   return model == kSpecularBlinn ? dot(n, safeNormalize(l + o, n))
                                  : real(2) * ndotl * ndoto - dot(l, o);
 }
 
-SL_FN real specularFactor(uint model, real shininess, uint compiled, vec3 n, vec3 l, vec3 o,
-                          real ndotl, real ndoto) {
-  real base = specularBase(model, n, l, o, ndotl, ndoto);
-  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) return specularPower(base, shininess, compiled);
-  return ndotl > real(0) ? specularPower(base, shininess, compiled) : real(0);
-}
-
 // f = 1/(a + b·d + c·d²), the denominator clamped away from 0 (a = b = 0 at d → 0).
 SL_FN real attenuationFactor(GpuLight light, real d) {
-  real a = light.position.w;
-  real b = light.diffuse.w;
-  real c = light.specular.w;
-  if ((SL_NAIVE & kNaiveNoDistanceClamp) != 0u) return real(1) / (a + d * (b + d * c));
-  return real(1) / max(a + d * (b + d * c), kMinAttenuationDenominator);
+  vec3 k = lightAttenuation(light);
+  return real(1) / clampAttenuationDenominator(k.x + d * (k.y + d * k.z));
 }
 
 // Spot factor for the unit direction l towards the light: 0 outside the cone (hard cutoff at
-// direction.w = cos(cutoff)), cos^e of the angle from the axis inside it (1 when e = 0).
+// cos(cutoff)), cos^e of the angle from the axis inside it (1 when e = 0).
 SL_FN real spotFactor(GpuLight light, vec3 l) {
   real spotDot = dot(-l, vec3(light.direction));
-  real e = light.ambient.w;
+  real e = lightSpotExponent(light);
   real falloff = e > real(0)
                      ? (spotDot > real(0) ? min(pow(min(spotDot, real(1)), e), real(1)) : real(0))
                      : real(1);
-  return spotDot >= light.direction.w ? falloff : real(0);
+  return spotDot >= lightCosCutoff(light) ? falloff : real(0);
 }
 
 // Running sums over the lights of f·spot·Id·max(l·n, 0) and f·spot·Is·spec.
@@ -127,29 +83,19 @@ struct LightSums {
 
 // Adds light `index` (its place in the light array) arriving at p from unit direction l, `d`
 // away (attenuated and cone-tested only when `local`, resp. `spot`). A light behind the surface
-// (n·l ≤ 0) adds nothing: its factor f is selected to 0, with no branch. Lavapipe (Mesa 22.3)
-// runs both sides of a branch under a mask, so skipping the work would cost more than doing it;
-// only the shadow lookup keeps its branch (a GPU skips a texture fetch no lane wants).
+// (n·l ≤ 0) adds nothing: facingSelect sets its factor f to 0, with no branch. Lavapipe (Mesa
+// 22.3) runs both sides of a branch under a mask, so skipping the work would cost more than doing
+// it; only the shadow lookup keeps its branch (a GPU skips a texture fetch no lane wants).
 SL_FN LightSums addLight(LightSums s, GpuLight light, uint index, GpuMaterial m, vec3 p, vec3 n,
                          vec3 l, vec3 o, real ndoto, real d, bool local,
                          bool spot SL_LIGHTS_PARAMS) {
   real ndotl = dot(n, l);
-  if ((SL_NAIVE & kNaiveUnguardedPow) != 0u) { // the textbook form: specular even where n·l ≤ 0
-    real f = local ? attenuationFactor(light, d) : real(1);
-    if (spot) f *= spotFactor(light, l);
-    f *= SL_SHADOW(index, p, n, l, ndotl, d);
-    s.diffuse += (f * max(ndotl, real(0))) * vec3(light.diffuse);
-    s.specular += (f * specularFactor(SL_SPECULAR_MODEL(m), m.ambient.w, SL_SHININESS(m), n, l, o,
-                                      ndotl, ndoto)) *
-                  vec3(light.specular);
-    return s;
-  }
   real f = local ? attenuationFactor(light, d) : real(1);
   if (spot) f *= spotFactor(light, l);
-  f = ndotl > real(0) ? f : real(0);
+  f = facingSelect(ndotl, f);
   if (f > real(0)) f *= SL_SHADOW(index, p, n, l, ndotl, d); // no lookup outside a spot's cone
-  real spec = specularPower(specularBase(SL_SPECULAR_MODEL(m), n, l, o, ndotl, ndoto), m.ambient.w,
-                            SL_SHININESS(m));
+  real spec = specularPower(specularBase(SL_SPECULAR_MODEL(m), n, l, o, ndotl, ndoto),
+                            materialShininess(m), SL_SHININESS(m));
   s.diffuse += (f * ndotl) * vec3(light.diffuse);
   s.specular += (f * spec) * vec3(light.specular);
   return s;
@@ -159,8 +105,7 @@ SL_FN LightSums addLight(LightSums s, GpuLight light, uint index, GpuMaterial m,
 SL_FN LightSums addLocalLight(LightSums s, GpuLight light, uint index, GpuMaterial m, vec3 p,
                               vec3 n, vec3 o, real ndoto, bool spot SL_LIGHTS_PARAMS) {
   vec3 toLight = vec3(light.position) - p;
-  real d2 = dot(toLight, toLight);
-  if ((SL_NAIVE & kNaiveNoDistanceClamp) == 0u) d2 = max(d2, kMinLightDistance * kMinLightDistance);
+  real d2 = clampLightDistance2(dot(toLight, toLight));
   real invD = inversesqrt(d2);
   return addLight(s, light, index, m, p, n, toLight * invD, o, ndoto, d2 * invD, true,
                   spot SL_LIGHTS_ARGS);
@@ -204,9 +149,7 @@ SL_FN vec3 shadeLights(GpuMaterial m, vec3 p, vec3 n, vec3 eye SL_LIGHTS_PARAMS)
 
 // A texture colour modulates kd and ka (the lecture's texture-as-diffuse-colour).
 SL_FN GpuMaterial texturedMaterial(GpuMaterial m, vec3 texel) {
-  m.ambient = vec4(vec3(m.ambient) * texel, m.ambient.w);
-  m.diffuse = vec4(vec3(m.diffuse) * texel, m.diffuse.w);
-  return m;
+  return withMaterialAmbientDiffuse(m, vec3(m.ambient) * texel, vec3(m.diffuse) * texel);
 }
 
 #endif

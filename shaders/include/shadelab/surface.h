@@ -14,8 +14,8 @@ SL_FN vec3 toWorldNormal(mat4 normalMatrix, vec3 n) {
 // Phong shading's per-fragment normal: the interpolated normal renormalised. Where interpolation
 // cancels it (a welded double-sided sheet, a cone apex), the surface is taken to face the eye.
 SL_FN vec3 fragmentNormal(vec3 interpolated, vec3 p, vec3 eye) {
-  if ((SL_NAIVE & kNaiveNoRenormalize) != 0u) return interpolated;
-  return safeNormalize(interpolated, safeNormalize(eye - p, vec3(real(0), real(0), real(1))));
+  return renormalizeInterpolated(interpolated,
+                                 safeNormalize(eye - p, vec3(real(0), real(0), real(1))));
 }
 
 #endif

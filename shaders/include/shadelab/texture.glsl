@@ -1,7 +1,7 @@
 #ifndef SHADELAB_TEXTURE_GLSL
 #define SHADELAB_TEXTURE_GLSL
 // Texture lookups of the fragment stages (they need screen-space derivatives). Include after
-// frame.glsl.
+// frame.glsl; fragment shaders define SL_FRAGMENT_STAGE before frame.glsl.
 
 // The centroid mapping evaluated per fragment at q (the point in the proxy's canonical frame,
 // mapping.h), with seam-aware derivatives. Around a cylinder or sphere u jumps from 1 back to 0 at
@@ -16,10 +16,6 @@
 // derivatives must stay in uniform control flow, so both samples are taken unconditionally.
 vec3 sampleProxyTexture(vec3 q, vec4 row0, vec4 row1) {
   vec2 uv = centroidUv(proxyKind, q);
-  if ((naiveFlags & kNaiveHalfRangeAngle) != 0u && proxyKind != kProxyPlane) {
-    // Negative control: acos covers half the circle, so the back half mirrors the front.
-    uv.x = acos(clamp(q.x / length(q.xz), -1.0, 1.0)) / (2.0 * kMappingPi);
-  }
   vec3 texelA = texture(materialTexture, transformUv(row0, row1, uv)).rgb;
   if (proxyKind != kProxyCylinder && proxyKind != kProxySphere) return texelA;
   vec2 uvB = vec2(proxySeamlessU(uv.x), uv.y);

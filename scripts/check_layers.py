@@ -12,7 +12,7 @@ Checked:
   - each layer lists only layers declared before it (the graph has no cycle);
   - every folder of engine/ is a declared layer;
   - every #include "x/..." in engine/L reaches L itself or a layer below it ("shadelab/..." is
-    the GLSL side of the ABI layer, abi);
+    the GLSL side of the ABI layer, abi, and so is "controls/...");
   - apps/ may include any layer and apps/; benchmarks/ and fuzz/ any layer, never apps/.
 
 Usage: check_layers.py [--root DIR]   (prints one line per problem; exit 1 if any)
@@ -26,8 +26,9 @@ import tempfile
 
 KEYWORDS = {"SOURCES", "LAYERS", "LIBS", "PRIVATE_LIBS"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
-# The GLSL headers shared with C++ (shaders/include/shadelab) belong to the ABI layer.
-ALIASES = {"shadelab": "abi"}
+# The GLSL headers shared with C++ (shaders/include/shadelab) and the negative controls beside
+# them (shaders/include/controls) belong to the ABI layer.
+ALIASES = {"shadelab": "abi", "controls": "abi"}
 
 
 def read_layers(cmake_text):

@@ -1,5 +1,6 @@
 add_executable(shadelab
   shadelab/main.cpp
+  shadelab/commands.cpp
   shadelab/cmd_render.cpp
   shadelab/cmd_info.cpp
   shadelab/cmd_reference.cpp

@@ -1,16 +1,23 @@
-# Benchmarks print numbers; they are never timed unit tests (machines are shared and noisy).
-add_executable(bench_pipelines pipeline_cost.cpp)
-target_link_libraries(bench_pipelines PRIVATE shadelab_render)
+# The performance programs: timings printed, never asserted (machines are shared and noisy), and
+# never timed unit tests. Each executable is named after its source, perf_*: not to be confused
+# with `shadelab bench`, the accuracy report of engine/accuracy.
+
+# What each shading pipeline costs against a constant-colour floor (docs/benchmarks.md).
+add_executable(perf_pipeline_cost perf_pipeline_cost.cpp)
+target_link_libraries(perf_pipeline_cost PRIVATE shadelab_render shadelab_io CLI11::CLI11)
+target_include_directories(perf_pipeline_cost PRIVATE ${PROJECT_SOURCE_DIR})
 
 # `shadelab batch` throughput: overlapped vs serial encoding against `render --frames`, peak
 # memory over a short and a ten-times-longer turntable, time to the first frame (docs/batch.md).
-add_executable(batch_throughput batch_throughput.cpp)
-target_link_libraries(batch_throughput PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(batch_throughput PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>"
-                                                    SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(batch_throughput shadelab)
+add_executable(perf_batch_throughput perf_batch_throughput.cpp)
+target_link_libraries(perf_batch_throughput PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(perf_batch_throughput PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(perf_batch_throughput PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>"
+                                                         SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(perf_batch_throughput shadelab)
 
 # PNG encoding of one frame: OpenImageIO (libpng + zlib) as image_io.cpp used it, against our
 # libdeflate encoder (engine/image/png_encoder.h), per level and row filter.
-add_executable(png_encode png_encode.cpp)
-target_link_libraries(png_encode PRIVATE shadelab_image PkgConfig::OIIO)
+add_executable(perf_png_encode perf_png_encode.cpp)
+target_link_libraries(perf_png_encode PRIVATE shadelab_image PkgConfig::OIIO CLI11::CLI11)
+target_include_directories(perf_png_encode PRIVATE ${PROJECT_SOURCE_DIR})

@@ -28,7 +28,7 @@ endfunction()
 
 # ---- the bottom: utilities and the GPU ABI -------------------------------------------------------
 
-shadelab_layer(core SOURCES atomic_file.cpp log.cpp srgb.cpp LIBS glm::glm fmt::fmt)
+shadelab_layer(core SOURCES atomic_file.cpp log.cpp srgb.cpp stats.cpp LIBS glm::glm fmt::fmt)
 
 # The GPU ABI: the C++ view of the structs, constants and enums that shaders/include/shadelab
 # shares with GLSL (abi/shared_types.h), and the prelude that lets those headers compile as C++.
@@ -93,7 +93,8 @@ shadelab_layer(check SOURCES checker.cpp LAYERS render reference image)
 
 # The accuracy-and-cost study behind `shadelab bench` (docs/benchmarks.md): each pipeline's error
 # against the exact reference and its GPU time. (The performance programs are benchmarks/.)
-shadelab_layer(accuracy SOURCES accuracy_bench.cpp LAYERS render reference io image
+shadelab_layer(accuracy SOURCES accuracy_bench.cpp sweeps.cpp effects.cpp bench_output.cpp
+               LAYERS render reference io image
                PRIVATE_LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(shadelab_accuracy PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                      SHADELAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -39,10 +39,16 @@ shadelab_test(test_compare_cli LIBS shadelab_image nlohmann_json::nlohmann_json
 target_compile_definitions(test_compare_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_compare_cli shadelab)
 
-# The numerical hard-case suite (docs/robustness.md): tests/hard/*.json through the checker,
-# negative controls, the detector self-test, load-time errors and randomised scenes.
+# The numerical hard-case suite (docs/robustness.md), one executable from a file per subject:
+# tests/hard/*.json through the checker and `shadelab check`, negative controls, the cases that
+# need more than a file, the detector and the bound, load-time errors and randomised scenes.
 shadelab_test(test_hard_cases LIBS shadelab_check shadelab_io
-  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_hard_cases.cpp)
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_hard_cases.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_hard_controls.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_hard_analytic.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_hard_detector.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_hard_load_errors.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_hard_random_scenes.cpp)
 add_dependencies(test_hard_cases shadelab_shaders shadelab)
 target_compile_definitions(test_hard_cases PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 

@@ -61,12 +61,9 @@ TEST_P(FeatureMatrix, ExactlyTheExpectedPassesAndVariants) {
   c.change(s);
   EXPECT_EQ(framePasses(deriveFeatures(s)), c.passes);
   // As `render` does: a target with the scene's sample count.
-  GpuScene gpuScene = uploadScene(renderer, s);
-  OffscreenTarget target = createOffscreenTarget(context, {s.output.width, s.output.height},
-                                                 ColorFormat::Float32, s.output.samples);
-  renderFrame(renderer, gpuScene, s, target);
-  destroyOffscreenTarget(context, target);
-  destroyGpuScene(renderer, gpuScene);
+  useScene(session, s);
+  useTarget(session, {s.output.width, s.output.height}, ColorFormat::Float32, s.output.samples);
+  renderFrame(renderer, session.scene, s, session.target);
   std::set<std::string> created;
   for (const PipelineCreation &p : renderer.creations) created.insert(p.name);
   EXPECT_EQ(created, c.pipelines);

@@ -93,15 +93,15 @@ Light light(const std::string &type) {
 
 void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float tolerance,
                             double maxDiffFraction = 0.002) {
-  const Comparison c = compareImages(gpu, ref, tolerance);
+  const ImageMetrics c = compareWithReference(gpu, ref, tolerance);
   const std::size_t covered =
       std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
   const bool ok = c.compared > covered / 2 &&
                   c.aboveTolerance <= std::size_t(maxDiffFraction * c.compared) &&
-                  c.coverageDiff <= std::max<std::size_t>(8, covered / 50);
+                  c.coverageMismatch <= std::max<std::size_t>(8, covered / 50);
   EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error "
-                  << c.maxError << ", " << c.aboveTolerance << " above " << tolerance
-                  << "; coverage differs at " << c.coverageDiff;
+                  << c.maxAbs << ", " << c.aboveTolerance << " above " << tolerance
+                  << "; coverage differs at " << c.coverageMismatch;
   if (!ok) writeDiffImages(currentTestName(), gpu, ref);
 }
 
@@ -335,21 +335,19 @@ TEST_F(GpuTest, Srgb8TargetMatchesCpuEncodingOfTheFloatRender) {
   s.objects.push_back(sphereObject());
   s.lights = {ambientLight(), light("point")};
   const ImageF f = render(s);
-  GpuScene gpuScene = uploadScene(renderer, s);
-  OffscreenTarget target =
-      createOffscreenTarget(context, {s.output.width, s.output.height}, ColorFormat::Srgb8);
-  renderFrame(renderer, gpuScene, s, target);
-  const std::vector<std::uint8_t> bytes = readbackBytes(target);
+  useTarget(session, {s.output.width, s.output.height}, ColorFormat::Srgb8);
+  renderFrame(renderer, session.scene, s, session.target);
+  const std::vector<std::uint8_t> bytes = readbackBytes(session.target);
   int worst = 0;
   for (std::size_t i = 0; i < f.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c)
       worst = std::max(worst, std::abs(int(bytes[4 * i + c]) -
                                        int(std::lround(linearToSrgb(f.pixels[i][c]) * 255.0f))));
   EXPECT_LE(worst, 1) << "hardware sRGB encoding differs from ours by more than one step";
-  destroyOffscreenTarget(context, target);
-  destroyGpuScene(renderer, gpuScene);
 }
 
+// A second renderer on the session's context, beside the session's own: the object under test,
+// so it is made and freed here; it draws into the session's target.
 TEST_F(GpuTest, TwoRenderersInOneProcessAgree) {
   Result<Renderer> second = createRenderer(context);
   ASSERT_TRUE(second.ok()) << second.error().message;
@@ -358,11 +356,9 @@ TEST_F(GpuTest, TwoRenderersInOneProcessAgree) {
   s.lights = {ambientLight(), light("spot")};
   const ImageF a = render(s);
   GpuScene gpuScene = uploadScene(*second, s);
-  OffscreenTarget target = createOffscreenTarget(context, {64, 64}, ColorFormat::Float32);
-  renderFrame(*second, gpuScene, s, target);
-  const ImageF b = readbackImage(target);
+  renderFrame(*second, gpuScene, s, session.target);
+  const ImageF b = readbackImage(session.target);
   EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)));
-  destroyOffscreenTarget(context, target);
   destroyGpuScene(*second, gpuScene);
   destroyRenderer(*second);
 }
@@ -375,13 +371,10 @@ TEST_F(GpuTest, MsaaReducesEdgeErrorAgainstASupersampledReference) {
   s.lights = {ambientLight(), light("directional")};
   const ImageF ref = renderExactReference(s, {.samplesPerAxis = 4}).image;
   auto edgeError = [&](std::uint32_t samples) {
-    GpuScene gpuScene = uploadScene(renderer, s);
-    OffscreenTarget target = createOffscreenTarget(context, {s.output.width, s.output.height},
-                                                   ColorFormat::Float32, samples);
-    renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Phong});
-    const ImageF img = readbackImage(target);
-    destroyOffscreenTarget(context, target);
-    destroyGpuScene(renderer, gpuScene);
+    useScene(session, s);
+    useTarget(session, {s.output.width, s.output.height}, ColorFormat::Float32, samples);
+    renderFrame(renderer, session.scene, s, session.target, {.shading = ShadingMethod::Phong});
+    const ImageF img = readbackImage(session.target);
     double sum = 0;
     std::size_t fractional = 0;
     for (std::size_t i = 0; i < img.pixels.size(); ++i) {
@@ -498,25 +491,23 @@ TEST_F(GpuTest, FlatPassIsRecordedOnlyWhenAnObjectIsFlat) {
   Scene s = baseScene(48);
   s.objects.push_back(sphereObject(12, 6));
   s.lights = {ambientLight(), light("point")};
-  GpuScene gpuScene = uploadScene(renderer, s);
-  OffscreenTarget target = createOffscreenTarget(context, {48, 48}, ColorFormat::Float32);
+  useScene(session, s);
+  useTarget(session, {48, 48}, ColorFormat::Float32);
   const FrameTiming phong =
-      renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Phong});
+      renderFrame(renderer, session.scene, s, session.target, {.shading = ShadingMethod::Phong});
   EXPECT_TRUE(renderer.flatComputePipelines.empty())
       << "a phong-only frame created the flat pass's pipeline";
   const std::vector<std::string> phongPasses = framePasses(deriveFeatures(s, ShadingMethod::Phong));
   EXPECT_EQ(phongPasses.size(), 2u);
   EXPECT_EQ(phongPasses[0].rfind("main", 0), 0u);
   const FrameTiming flat =
-      renderFrame(renderer, gpuScene, s, target, {.shading = ShadingMethod::Flat});
+      renderFrame(renderer, session.scene, s, session.target, {.shading = ShadingMethod::Flat});
   EXPECT_EQ(renderer.flatComputePipelines.size(), 1u);
   EXPECT_EQ(framePasses(deriveFeatures(s, ShadingMethod::Flat))[0].rfind("flat-faces", 0), 0u);
   if (context.hasPipelineStatistics) {
     EXPECT_EQ(phong.statistics->computeInvocations, 0u);
-    EXPECT_GE(flat.statistics->computeInvocations, gpuScene.triangleCount);
+    EXPECT_GE(flat.statistics->computeInvocations, session.scene.triangleCount);
   }
-  destroyOffscreenTarget(context, target);
-  destroyGpuScene(renderer, gpuScene);
 }
 
 // An integer α is compiled into the pipeline and raised by repeated squaring (lighting.h
@@ -550,55 +541,43 @@ TEST_F(GpuTest, EditingALightNeverCreatesAPipelineChangingTheCountDoes) {
   Scene s = baseScene(32);
   s.objects.push_back(sphereObject(8, 4));
   s.lights = {ambientLight(), light("point")};
-  GpuScene gpuScene = uploadScene(renderer, s);
-  OffscreenTarget target = createOffscreenTarget(context, {32, 32}, ColorFormat::Float32);
-  renderFrame(renderer, gpuScene, s, target);
+  useScene(session, s);
+  useTarget(session, {32, 32}, ColorFormat::Float32);
+  renderFrame(renderer, session.scene, s, session.target);
   const std::size_t created = renderer.creations.size();
   s.lights[1].diffuse = {0.1f, 0.9f, 0.2f};
   s.lights[1].position = {-2.0f, 1.0f, 1.0f};
   s.lights[1].attenuation = {1.0f, 0.5f, 0.5f};
-  renderFrame(renderer, gpuScene, s, target);
+  renderFrame(renderer, session.scene, s, session.target);
   EXPECT_EQ(renderer.creations.size(), created) << "changing a light's values compiled a pipeline";
   s.lights.push_back(light("spot"));
-  renderFrame(renderer, gpuScene, s, target);
+  renderFrame(renderer, session.scene, s, session.target);
   EXPECT_EQ(renderer.creations.size(), created + 1)
       << "a new light type needs exactly one new variant";
-  destroyOffscreenTarget(context, target);
-  destroyGpuScene(renderer, gpuScene);
 }
 
 TEST_F(GpuTest, PipelineCacheIsSavedAndAForeignFileIsIgnored) {
   const fs::path file = testOutputDir() / "pipeline-cache-test.bin";
   fs::remove(file);
   ::setenv("SHADELAB_PIPELINE_CACHE", file.c_str(), 1);
-  {
-    Result<Renderer> r = createRenderer(context);
-    ASSERT_TRUE(r.ok());
-    EXPECT_FALSE(r->pipelineCache.loaded);
-    destroyRenderer(*r);
-  }
+  // Each renderer after the fixture's reads the variable as it is when it is created, and saves
+  // its cache when it goes (endRenderer).
+  endRenderer(session);
+  ASSERT_TRUE(startRenderer(session).ok());
+  EXPECT_FALSE(renderer.pipelineCache.loaded);
+  endRenderer(session);
   ASSERT_TRUE(fs::exists(file));
   EXPECT_GE(fs::file_size(file), sizeof(VkPipelineCacheHeaderVersionOne));
-  {
-    Result<Renderer> r = createRenderer(context);
-    ASSERT_TRUE(r.ok());
-    EXPECT_TRUE(r->pipelineCache.loaded) << "a cache written for this device was not taken";
-    destroyRenderer(*r);
-  }
+  ASSERT_TRUE(startRenderer(session).ok());
+  EXPECT_TRUE(renderer.pipelineCache.loaded) << "a cache written for this device was not taken";
+  endRenderer(session);
   std::ofstream(file, std::ios::binary) << std::string(64, '\x5a'); // not a pipeline cache
-  {
-    Result<Renderer> r = createRenderer(context);
-    ASSERT_TRUE(r.ok());
-    EXPECT_FALSE(r->pipelineCache.loaded) << "a foreign cache file was handed to the driver";
-    Scene s = baseScene(16);
-    s.objects.push_back(sphereObject(8, 4));
-    GpuScene gpuScene = uploadScene(*r, s);
-    OffscreenTarget target = createOffscreenTarget(context, {16, 16}, ColorFormat::Float32);
-    renderFrame(*r, gpuScene, s, target);
-    destroyOffscreenTarget(context, target);
-    destroyGpuScene(*r, gpuScene);
-    destroyRenderer(*r);
-  }
+  ASSERT_TRUE(startRenderer(session).ok());
+  EXPECT_FALSE(renderer.pipelineCache.loaded) << "a foreign cache file was handed to the driver";
+  Scene s = baseScene(16);
+  s.objects.push_back(sphereObject(8, 4));
+  render(s);
+  endRenderer(session);
   ::unsetenv("SHADELAB_PIPELINE_CACHE");
 }
 
@@ -612,9 +591,9 @@ TEST_F(GpuTest, TimestampsMeasureAFrame) {
   Scene s = baseScene(64);
   s.objects.push_back(sphereObject());
   s.lights = {light("point")};
-  GpuScene gpuScene = uploadScene(renderer, s);
-  OffscreenTarget target = createOffscreenTarget(context, {64, 64}, ColorFormat::Float32);
-  const FrameTiming t = renderFrame(renderer, gpuScene, s, target);
+  useScene(session, s);
+  useTarget(session, {64, 64}, ColorFormat::Float32);
+  const FrameTiming t = renderFrame(renderer, session.scene, s, session.target);
   EXPECT_GT(t.gpuMs, 0.0);
   EXPECT_GE(t.cpuMs, t.gpuMs * 0.5);
   if (context.hasPipelineStatistics) {
@@ -622,8 +601,6 @@ TEST_F(GpuTest, TimestampsMeasureAFrame) {
     EXPECT_GT(t.statistics->fragmentInvocations, 100u);
     EXPECT_GE(t.statistics->vertexInvocations, 3u);
   }
-  destroyOffscreenTarget(context, target);
-  destroyGpuScene(renderer, gpuScene);
 }
 
 } // namespace

@@ -110,7 +110,7 @@ TEST_P(ShadowMaps, MatchShadowRaysOutsideAOneTexelBand) {
   EXPECT_LT(c.band, c.compared / 10) << "the band hides too much of the image";
   EXPECT_LE(c.above, c.compared / 2000) << "pixels outside the band differ by more than 0.01";
   for (const glm::vec4 &px : gpu.pixels) ASSERT_TRUE(std::isfinite(px.r + px.g + px.b + px.a));
-  writeImage(testOutputDir() / fmt::format("shadow_{}.png", p.name), gpu);
+  (void)writeImage(testOutputDir() / fmt::format("shadow_{}.png", p.name), gpu);
 }
 
 INSTANTIATE_TEST_SUITE_P(BoxOnPlane, ShadowMaps,

@@ -68,15 +68,15 @@ Scene texturedScene(TextureRef texture, MeshType mesh) {
 
 void expectTexturedMatch(const ImageF &gpu, const ImageF &ref, float tolerance = kTextureTolerance,
                          double fraction = kTextureOutlierFraction) {
-  const Comparison c = compareImages(gpu, ref, tolerance);
+  const ImageMetrics c = compareWithReference(gpu, ref, tolerance);
   const std::size_t covered =
       std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
   const bool ok = covered > 500 && c.compared > covered / 2 &&
                   c.aboveTolerance <= std::size_t(fraction * double(c.compared)) &&
-                  c.coverageDiff <= std::max<std::size_t>(8, covered / 50);
+                  c.coverageMismatch <= std::max<std::size_t>(8, covered / 50);
   EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error "
-                  << c.maxError << ", " << c.aboveTolerance << " above " << tolerance
-                  << "; coverage differs at " << c.coverageDiff;
+                  << c.maxAbs << ", " << c.aboveTolerance << " above " << tolerance
+                  << "; coverage differs at " << c.coverageMismatch;
   if (!ok) writeDiffImages(currentTestName(), gpu, ref);
 }
 

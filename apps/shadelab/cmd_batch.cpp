@@ -2,7 +2,6 @@
 // deterministic slice (docs/batch.md).
 #include <algorithm>
 #include <cstdio>
-#include <memory>
 #include <thread>
 
 #include <fmt/format.h>
@@ -63,14 +62,13 @@ int runBatchCommand(const BatchCommandOptions &o) {
       if (!o.resume || !isCompleteOutput(item.output)) std::printf("%s\n", item.output.c_str());
     return 0;
   }
-  const BatchOptions options{
-      .encoderThreads = o.jobs,
-      .resume = o.resume,
-      .failFast = o.failFast,
-      .device = {.validation = o.device.validation, .device = o.device.device},
-      .progress = progressStyle(o.progress),
-      .shard = shard,
-      .pngCompression = o.pngCompression};
+  const BatchOptions options{.encoderThreads = o.jobs,
+                             .resume = o.resume,
+                             .failFast = o.failFast,
+                             .device = contextOptions(o.device),
+                             .progress = progressStyle(o.progress),
+                             .shard = shard,
+                             .pngCompression = o.pngCompression};
   const BatchReport report = runBatch(*file, slice, options);
   const std::string summary = batchSummaryJson(*file, report);
   if (o.summary.empty()) {
@@ -83,42 +81,41 @@ int runBatchCommand(const BatchCommandOptions &o) {
   return report.exitStatus();
 }
 
-} // namespace
-
-Command addBatchCommand(CLI::App &app) {
-  auto o = std::make_shared<BatchCommandOptions>();
-  CLI::App *cmd = app.add_subcommand(
-      "batch", "render the jobs of a job file (turntables, camera paths, shading methods) to "
-               "image files; shardable across workers (docs/batch.md)");
-  cmd->add_option("jobs_file", o->jobFile, "job file (JSON, docs/batch.md)")->required();
-  cmd->add_option("--out", o->out,
-                  "folder that relative output patterns resolve against (default: the job "
-                  "file's folder)");
-  cmd->add_option("--shard", o->shard,
-                  "render only slice I of N (I counts from 0: 0/4 … 3/4), e.g. "
-                  "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT or $JOB_COMPLETION_INDEX/N");
-  cmd->add_option("--jobs", o->jobs,
-                  "encoder threads that write images while the next frame renders; 0 encodes "
-                  "serially on the render thread (default: the number of CPU threads, at most 8)")
+void defineBatchOptions(CLI::App &cmd, BatchCommandOptions &o) {
+  cmd.add_option("jobs_file", o.jobFile, "job file (JSON, docs/batch.md)")->required();
+  cmd.add_option("--out", o.out,
+                 "folder that relative output patterns resolve against (default: the job "
+                 "file's folder)");
+  cmd.add_option("--shard", o.shard,
+                 "render only slice I of N (I counts from 0: 0/4 … 3/4), e.g. "
+                 "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT or $JOB_COMPLETION_INDEX/N");
+  cmd.add_option("--jobs", o.jobs,
+                 "encoder threads that write images while the next frame renders; 0 encodes "
+                 "serially on the render thread (default: the number of CPU threads, at most 8)")
       ->check(CLI::Range(0, 256));
-  cmd->add_flag("--resume", o->resume, "skip outputs that already exist and are complete");
-  cmd->add_option("--png-compression", o->pngCompression,
-                  "deflate level of PNG outputs, 0 (stored, largest) to 9; 1 by default: "
-                  "encoding limits a batch on a CPU device (level 6 is ~3.5x slower)")
+  cmd.add_flag("--resume", o.resume, "skip outputs that already exist and are complete");
+  cmd.add_option("--png-compression", o.pngCompression,
+                 "deflate level of PNG outputs, 0 (stored, largest) to 9; 1 by default: "
+                 "encoding limits a batch on a CPU device (level 6 is ~3.5x slower)")
       ->check(CLI::Range(0, 9))
       ->capture_default_str();
-  cmd->add_flag("--fail-fast", o->failFast,
-                "stop at the first failing job (default: report it and go on)");
-  cmd->add_option("--summary", o->summary,
-                  "write the JSON summary to this file instead of standard output");
-  cmd->add_flag("--list", o->list,
-                "print the outputs this shard would render (with --resume: those still "
-                "missing) and exit");
-  cmd->add_option("--progress", o->progress,
-                  "auto (a bar on a terminal, else log lines), bar, log or none")
+  cmd.add_flag("--fail-fast", o.failFast,
+               "stop at the first failing job (default: report it and go on)");
+  cmd.add_option("--summary", o.summary,
+                 "write the JSON summary to this file instead of standard output");
+  cmd.add_flag("--list", o.list,
+               "print the outputs this shard would render (with --resume: those still "
+               "missing) and exit");
+  cmd.add_option("--progress", o.progress,
+                 "auto (a bar on a terminal, else log lines), bar, log or none")
       ->check(CLI::IsMember({"auto", "bar", "log", "none"}));
-  addDeviceOptions(*cmd, o->device);
-  return [o] { return runBatchCommand(*o); };
+  addDeviceOptions(cmd, o.device);
+}
+
+} // namespace
+
+Command batchCommand(CLI::App &cmd) {
+  return defineCommand(cmd, defineBatchOptions, runBatchCommand);
 }
 
 } // namespace sl::app

@@ -26,8 +26,7 @@ int runBenchCommand(const BenchCliOptions &o) {
   options.frames = o.frames;
   options.sweeps = o.section != "effects";
   options.effects = o.section != "sweeps";
-  options.device = o.device.device;
-  options.validation = o.device.validation;
+  options.device = contextOptions(o.device);
   Result<BenchReport> report = runBench(options);
   if (!report) return fail(report.error().message);
   std::printf("bench: %zu configurations and %zu effect rows on %s in %.0f s; results in %s "
@@ -40,31 +39,30 @@ int runBenchCommand(const BenchCliOptions &o) {
   return 0;
 }
 
-} // namespace
-
-Command addBenchCommand(CLI::App &app) {
-  auto o = std::make_shared<BenchCliOptions>();
-  CLI::App *cmd = app.add_subcommand(
-      "bench", "measure each pipeline's error against the exact reference and its GPU time, across "
-               "tessellation, resolution and light count, and what each effect costs");
-  cmd->add_option(
-      "scenes", o->scenes,
+void defineBenchOptions(CLI::App &cmd, BenchCliOptions &o) {
+  cmd.add_option(
+      "scenes", o.scenes,
       "scene files (default: data/scenes/bench_sphere.json and data/scenes/default.json)");
-  cmd->add_option("--out", o->out,
-                  "output folder (created): report.md, results.json, results.csv, *.png")
+  cmd.add_option("--out", o.out,
+                 "output folder (created): report.md, results.json, results.csv, *.png")
       ->capture_default_str();
-  cmd->add_flag("--quick", o->quick,
-                "3 tessellations, 320x240, 1 and 8 lights, 5 frames; a tiny effects section (CI)");
-  cmd->add_option("--frames", o->frames, "timed frames per configuration, after warm-up")
+  cmd.add_flag("--quick", o.quick,
+               "3 tessellations, 320x240, 1 and 8 lights, 5 frames; a tiny effects section (CI)");
+  cmd.add_option("--frames", o.frames, "timed frames per configuration, after warm-up")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  cmd->add_option("--section", o->section,
-                  "sweeps (accuracy vs time), effects (shadows, environment, MSAA: their cost used "
-                  "and unused, pipeline creation, shadow-map resolution, MSAA error) or all")
+  cmd.add_option("--section", o.section,
+                 "sweeps (accuracy vs time), effects (shadows, environment, MSAA: their cost used "
+                 "and unused, pipeline creation, shadow-map resolution, MSAA error) or all")
       ->check(CLI::IsMember({"all", "sweeps", "effects"}))
       ->capture_default_str();
-  addDeviceOptions(*cmd, o->device);
-  return [o] { return runBenchCommand(*o); };
+  addDeviceOptions(cmd, o.device);
+}
+
+} // namespace
+
+Command benchCommand(CLI::App &cmd) {
+  return defineCommand(cmd, defineBenchOptions, runBenchCommand);
 }
 
 } // namespace sl::app

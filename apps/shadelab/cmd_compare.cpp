@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
 #include <string>
 
 #include <fmt/format.h>
@@ -22,7 +21,7 @@ namespace {
 
 constexpr int kExitMaxErrorExceeded = 3;
 
-struct CompareOptions {
+struct CompareCommandOptions {
   std::string a, b;
   std::string mask = "all";
   std::string heatmap;
@@ -73,7 +72,7 @@ Result<ImageF> readInput(const std::string &path, bool linear) {
   return image;
 }
 
-void printText(const CompareOptions &o, const ImageF &a, const ImageMetrics &m) {
+void printText(const CompareCommandOptions &o, const ImageF &a, const ImageMetrics &m) {
   std::printf("compared: %zu pixels (%ux%u, mask %s)\n", m.compared, a.width, a.height,
               o.mask.c_str());
   std::printf("rmse: %.6g\n", m.rmse);
@@ -87,7 +86,7 @@ void printText(const CompareOptions &o, const ImageF &a, const ImageMetrics &m) 
   std::printf("non-finite: %zu pixels\n", m.nonFinite);
 }
 
-void printJson(const CompareOptions &o, const ImageF &a, const ImageMetrics &m, bool gate,
+void printJson(const CompareCommandOptions &o, const ImageF &a, const ImageMetrics &m, bool gate,
                bool passed) {
   nlohmann::ordered_json j;
   j["a"] = o.a;
@@ -113,7 +112,7 @@ void printJson(const CompareOptions &o, const ImageF &a, const ImageMetrics &m, 
   std::printf("%s\n", j.dump(2).c_str());
 }
 
-int runCompare(const CompareOptions &o) {
+int runCompare(const CompareCommandOptions &o) {
   if (!o.heatmap.empty())
     if (Result<void> ok = checkOutputPath(o.heatmap); !ok) return fail(ok.error().message);
   Result<ImageF> a = readInput(o.a, o.linear);
@@ -148,45 +147,40 @@ int runCompare(const CompareOptions &o) {
   return 0;
 }
 
-} // namespace
-
-Command addCompareCommand(CLI::App &app) {
-  auto o = std::make_shared<CompareOptions>();
-  CLI::App *cmd = app.add_subcommand(
-      "compare",
-      "compare two images of the same size: RMSE, PSNR, max and 99th-percentile per-pixel error "
-      "(the largest of |R|, |G|, |B| differences), coverage mismatches (alpha > 0.5 in exactly "
-      "one) and NaN/Inf pixels. .exr/.hdr/.pfm are read as stored: linear float with alpha = "
-      "coverage; 8-bit files (.png, .jpg, ...) are decoded from sRGB to linear, alpha 1 where they "
-      "have none. Exit status: 0 compared, 1 error, 3 --max-error exceeded");
-  cmd->add_option("a", o->a, "first image (e.g. the render)")->required();
-  cmd->add_option("b", o->b, "second image (e.g. the reference)")->required();
-  cmd->add_option("--mask", o->mask,
-                  "pixels measured: all; both (covered in both: shading error inside the "
-                  "silhouette); a or b (covered in that image). Coverage mismatches are counted "
-                  "over the whole image regardless")
+void defineCompareOptions(CLI::App &cmd, CompareCommandOptions &o) {
+  cmd.add_option("a", o.a, "first image (e.g. the render)")->required();
+  cmd.add_option("b", o.b, "second image (e.g. the reference)")->required();
+  cmd.add_option("--mask", o.mask,
+                 "pixels measured: all; both (covered in both: shading error inside the "
+                 "silhouette); a or b (covered in that image). Coverage mismatches are counted "
+                 "over the whole image regardless")
       ->check(CLI::IsMember({"all", "both", "a", "b"}))
       ->capture_default_str();
-  cmd->add_option(
-      "--heatmap", o->heatmap,
+  cmd.add_option(
+      "--heatmap", o.heatmap,
       "write an error heat-map (any format writeImage knows, e.g. .png): black at 0, "
       "blue, green, yellow, red at full scale; magenta coverage mismatch; white NaN/Inf");
-  o->heatmapMaxOption =
-      cmd->add_option("--heatmap-max", o->heatmapMax,
-                      "error shown red in the heat-map; default --max-error if given, else the "
-                      "measured max")
+  o.heatmapMaxOption =
+      cmd.add_option("--heatmap-max", o.heatmapMax,
+                     "error shown red in the heat-map; default --max-error if given, else the "
+                     "measured max")
           ->check(finiteNumber(true));
-  cmd->add_option("--peak", o->peak, "signal peak for PSNR = 20 log10(peak / rmse)")
+  cmd.add_option("--peak", o.peak, "signal peak for PSNR = 20 log10(peak / rmse)")
       ->check(finiteNumber(false))
       ->capture_default_str();
-  cmd->add_flag("--json", o->json,
-                "print one JSON object instead of lines (psnr is null when the images are equal)");
-  cmd->add_flag("--linear", o->linear, "8-bit files hold linear values: do not decode sRGB");
-  o->maxErrorOption = cmd->add_option("--max-error", o->maxError,
-                                      "gate for scripts: exit 3 when the max per-pixel error in "
-                                      "the mask exceeds E or any pixel in it is NaN/Inf")
-                          ->check(finiteNumber(true));
-  return [o] { return runCompare(*o); };
+  cmd.add_flag("--json", o.json,
+               "print one JSON object instead of lines (psnr is null when the images are equal)");
+  cmd.add_flag("--linear", o.linear, "8-bit files hold linear values: do not decode sRGB");
+  o.maxErrorOption = cmd.add_option("--max-error", o.maxError,
+                                    "gate for scripts: exit 3 when the max per-pixel error in "
+                                    "the mask exceeds E or any pixel in it is NaN/Inf")
+                         ->check(finiteNumber(true));
+}
+
+} // namespace
+
+Command compareCommand(CLI::App &cmd) {
+  return defineCommand(cmd, defineCompareOptions, runCompare);
 }
 
 } // namespace sl::app

@@ -16,7 +16,7 @@ std::string sampleCounts(VkSampleCountFlags flags) {
 }
 
 int runInfo(const DeviceOptions &o) {
-  Result<GpuContext> created = createContext({.validation = o.validation, .device = o.device});
+  Result<GpuContext> created = createContext(contextOptions(o));
   if (!created) return fail(created.error().message);
   GpuContext &c = *created;
   std::printf("Vulkan devices:\n");
@@ -43,11 +43,6 @@ int runInfo(const DeviceOptions &o) {
 
 } // namespace
 
-Command addInfoCommand(CLI::App &app) {
-  auto o = std::make_shared<DeviceOptions>();
-  CLI::App *cmd = app.add_subcommand("info", "list the Vulkan devices and the chosen one's limits");
-  addDeviceOptions(*cmd, *o);
-  return [o] { return runInfo(*o); };
-}
+Command infoCommand(CLI::App &cmd) { return defineCommand(cmd, addDeviceOptions, runInfo); }
 
 } // namespace sl::app

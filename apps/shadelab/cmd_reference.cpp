@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <string>
 #include <thread>
 #include <utility>
@@ -59,29 +58,26 @@ int runReference(const ReferenceOptions &o) {
   return 0;
 }
 
+void defineReferenceOptions(CLI::App &cmd, ReferenceOptions &o) {
+  addSceneArgument(cmd, o.scene, "scene file (JSON, docs/scene-format.md)");
+  addOutputOption(cmd, o.output,
+                  "output image; the extension picks the format: .exr/.hdr/.pfm hold linear float "
+                  "RGBA (alpha = coverage) unclamped, others (.png, .jpg, ...) are 8-bit sRGB");
+  cmd.add_option("--spp", o.spp,
+                 "samples per pixel in total, a perfect square (1, 4, 9, 16, ...): N samples on "
+                 "a sqrt(N) x sqrt(N) grid of sub-pixel centres, averaged (default 1: the pixel "
+                 "centre)")
+      ->check(CLI::Range(1u, kMaxSamplesPerPixel));
+  addOutputSizeOption(cmd, o.size);
+  cmd.add_option("--threads", o.threads, "worker threads (default: all hardware threads)")
+      ->check(CLI::Range(1u, 1024u));
+  addLinearFlag(cmd, o.linear);
+}
+
 } // namespace
 
-Command addReferenceCommand(CLI::App &app) {
-  auto o = std::make_shared<ReferenceOptions>();
-  CLI::App *cmd = app.add_subcommand(
-      "reference", "render the exact CPU reference image: rays cast in double precision against "
-                   "the analytic surfaces (no tessellation, no GPU)");
-  cmd->add_option("scene", o->scene, "scene file (JSON, docs/scene-format.md)")->required();
-  cmd->add_option("-o,--output", o->output,
-                  "output image; the extension picks the format: .exr/.hdr/.pfm hold linear float "
-                  "RGBA (alpha = coverage) unclamped, others (.png, .jpg, ...) are 8-bit sRGB")
-      ->required();
-  cmd->add_option("--spp", o->spp,
-                  "samples per pixel in total, a perfect square (1, 4, 9, 16, ...): N samples on "
-                  "a sqrt(N) x sqrt(N) grid of sub-pixel centres, averaged (default 1: the pixel "
-                  "centre)")
-      ->check(CLI::Range(1u, kMaxSamplesPerPixel));
-  cmd->add_option("--size", o->size, "override the output size, WIDTHxHEIGHT");
-  cmd->add_option("--threads", o->threads, "worker threads (default: all hardware threads)")
-      ->check(CLI::Range(1u, 1024u));
-  cmd->add_flag("--linear", o->linear,
-                "8-bit outputs hold the clamped linear values, not sRGB-encoded");
-  return [o] { return runReference(*o); };
+Command referenceCommand(CLI::App &cmd) {
+  return defineCommand(cmd, defineReferenceOptions, runReference);
 }
 
 } // namespace sl::app

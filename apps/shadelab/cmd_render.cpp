@@ -7,11 +7,12 @@
 #include <fmt/format.h>
 
 #include "apps/shadelab/commands.h"
+#include "core/stats.h"
 #include "image/image_io.h"
+#include "io/gltf_scene.h"
 #include "render/features.h"
 #include "render/gpu_session.h"
 #include "render/render_frame.h"
-#include "io/gltf_scene.h"
 
 namespace sl::app {
 
@@ -30,12 +31,6 @@ struct RenderOptions {
   DeviceOptions device;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // --explain: what the scene uses, what a frame records, and every pipeline variant created.
 void explain(const Renderer &renderer, const SceneFeatures &features) {
   std::printf("%s", describeFeatures(features).c_str());
@@ -49,33 +44,65 @@ void explain(const Renderer &renderer, const SceneFeatures &features) {
                 pc.cacheHit ? "from the pipeline cache" : "compiled");
 }
 
+// --frames N: N more frames after the first, and their times.
+void timeFrames(GpuSession &s, const RenderOptions &o, const Scene &scene,
+                const FrameOptions &frameOptions, const FrameTiming &first) {
+  std::vector<double> gpu, cpu;
+  std::optional<PipelineStats> stats;
+  for (int i = 0; i < o.frames; ++i) {
+    const FrameTiming t = renderFrame(s.renderer, s.scene, scene, s.target, frameOptions);
+    gpu.push_back(t.gpuMs);
+    cpu.push_back(t.cpuMs);
+    stats = t.statistics;
+  }
+  std::printf("device: %s\n", s.context.chosen.name.c_str());
+  std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(),
+              scene.output.width, scene.output.height, (unsigned long long)s.scene.triangleCount,
+              scene.lights.size());
+  std::printf("first frame: gpu %.3f ms, cpu %.3f ms (includes shader compilation)\n", first.gpuMs,
+              first.cpuMs);
+  std::printf("%d frames: gpu median %.3f ms (min %.3f, max %.3f); cpu median %.3f ms (min %.3f, "
+              "max %.3f)\n",
+              o.frames, median(gpu), *std::min_element(gpu.begin(), gpu.end()),
+              *std::max_element(gpu.begin(), gpu.end()), median(cpu),
+              *std::min_element(cpu.begin(), cpu.end()), *std::max_element(cpu.begin(), cpu.end()));
+  if (stats)
+    std::printf("per frame: %llu vertex, %llu fragment, %llu compute invocations; %llu "
+                "primitives rasterised\n",
+                (unsigned long long)stats->vertexInvocations,
+                (unsigned long long)stats->fragmentInvocations,
+                (unsigned long long)stats->computeInvocations,
+                (unsigned long long)stats->clippingPrimitives);
+}
+
+// The device's limits on the output: image size and sample count.
+Result<void> checkDeviceLimits(const GpuContext &c, const RenderOptions &o, const Scene &scene) {
+  const std::uint32_t maxDim = c.properties.limits.maxImageDimension2D;
+  if (scene.output.width > maxDim || scene.output.height > maxDim)
+    return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
+                             scene.output.width, scene.output.height, maxDim)};
+  if (Result<void> ok = checkSampleCount(c, scene.output.samples); !ok)
+    return Error{fmt::format("{}: {}", o.samples > 0 ? "--samples" : o.scene + ": output.samples",
+                             ok.error().message)};
+  return {};
+}
+
 int runRender(const RenderOptions &o) {
   Result<Scene> loaded = loadSceneOrModel(
       o.scene, o.camera >= 0 ? std::optional<std::uint32_t>(o.camera) : std::nullopt);
   if (!loaded) return fail(loaded.error().message);
   Scene &scene = *loaded;
-  std::optional<ShadingMethod> shading;
-  if (!o.shading.empty()) {
-    shading = parseShadingMethod(o.shading);
-    if (!shading)
-      return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
-  }
+  Result<std::optional<ShadingMethod>> shading = parseShadingOption(o.shading);
+  if (!shading) return fail(shading.error().message);
   if (Result<void> ok = applySize(o.size, scene.output); !ok) return fail(ok.error().message);
   if (o.samples > 0) scene.output.samples = std::uint32_t(o.samples);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
   GpuSession s;
-  if (Result<void> ok =
-          startSession(s, {.validation = o.device.validation, .device = o.device.device});
-      !ok)
+  if (Result<void> ok = startSession(s, contextOptions(o.device)); !ok)
     return fail(ok.error().message);
-  const std::uint32_t maxDim = s.context.properties.limits.maxImageDimension2D;
-  if (scene.output.width > maxDim || scene.output.height > maxDim)
-    return fail(fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
-                            scene.output.width, scene.output.height, maxDim));
-  if (Result<void> ok = checkSampleCount(s.context, scene.output.samples); !ok)
-    return fail(fmt::format("{}: {}", o.samples > 0 ? "--samples" : o.scene + ": output.samples",
-                            ok.error().message));
+  if (Result<void> ok = checkDeviceLimits(s.context, o, scene); !ok)
+    return fail(ok.error().message);
   useScene(s, scene);
   const bool floatOutput = isFloatImageFormat(o.output);
   const ColorFormat format = floatOutput ? ColorFormat::Float32
@@ -83,84 +110,47 @@ int runRender(const RenderOptions &o) {
                                          : ColorFormat::Srgb8;
   useTarget(s, {scene.output.width, scene.output.height}, format, scene.output.samples);
 
-  const FrameOptions frameOptions{.shading = shading};
+  const FrameOptions frameOptions{.shading = *shading};
   const FrameTiming first = renderFrame(s.renderer, s.scene, scene, s.target, frameOptions);
-  if (o.frames > 0) {
-    std::vector<double> gpu, cpu;
-    std::optional<PipelineStats> stats;
-    for (int i = 0; i < o.frames; ++i) {
-      const FrameTiming t = renderFrame(s.renderer, s.scene, scene, s.target, frameOptions);
-      gpu.push_back(t.gpuMs);
-      cpu.push_back(t.cpuMs);
-      stats = t.statistics;
-    }
-    std::printf("device: %s\n", s.context.chosen.name.c_str());
-    std::printf("scene: %s (%ux%u, %llu triangles, %zu lights)\n", o.scene.c_str(),
-                scene.output.width, scene.output.height,
-                (unsigned long long)s.scene.triangleCount, scene.lights.size());
-    std::printf("first frame: gpu %.3f ms, cpu %.3f ms (includes shader compilation)\n",
-                first.gpuMs, first.cpuMs);
-    std::printf("%d frames: gpu median %.3f ms (min %.3f, max %.3f); cpu median %.3f ms (min %.3f, "
-                "max %.3f)\n",
-                o.frames, median(gpu), *std::min_element(gpu.begin(), gpu.end()),
-                *std::max_element(gpu.begin(), gpu.end()), median(cpu),
-                *std::min_element(cpu.begin(), cpu.end()),
-                *std::max_element(cpu.begin(), cpu.end()));
-    if (stats)
-      std::printf("per frame: %llu vertex, %llu fragment, %llu compute invocations; %llu "
-                  "primitives rasterised\n",
-                  (unsigned long long)stats->vertexInvocations,
-                  (unsigned long long)stats->fragmentInvocations,
-                  (unsigned long long)stats->computeInvocations,
-                  (unsigned long long)stats->clippingPrimitives);
-  }
-  if (o.explain) explain(s.renderer, deriveFeatures(scene, shading));
+  if (o.frames > 0) timeFrames(s, o, scene, frameOptions, first);
+  if (o.explain) explain(s.renderer, deriveFeatures(scene, *shading));
   const Result<void> written =
       floatOutput
           ? writeImage(o.output, readbackImage(s.target))
           : writeImage8(o.output, scene.output.width, scene.output.height, readbackBytes(s.target));
   if (!written) return fail(written.error().message);
-  if (validationMessages(s) > 0)
-    return fail(fmt::format("{} Vulkan validation messages (see above)", validationMessages(s)));
-  return 0;
+  return unlessValidationFailed(validationMessages(s));
+}
+
+void defineRenderOptions(CLI::App &cmd, RenderOptions &o) {
+  addSceneArgument(cmd, o.scene,
+                   "scene file (JSON, docs/scene-format.md) or glTF model (.gltf, .glb, "
+                   "docs/gltf.md)");
+  addOutputOption(cmd, o.output,
+                  "output image; the extension picks the format: .exr/.hdr/.pfm hold linear float "
+                  "values unclamped, others (.png, .jpg, .tif, ...) are 8-bit sRGB");
+  addShadingOption(cmd, o.shading, "override every object's method: flat, gouraud or phong");
+  addOutputSizeOption(cmd, o.size);
+  addLinearFlag(cmd, o.linear);
+  cmd.add_option("--frames", o.frames,
+                 "render N more frames after the first and print GPU (timestamp) and CPU times "
+                 "per frame, and shader invocation counts")
+      ->check(CLI::Range(0, 100000));
+  cmd.add_flag("--explain", o.explain,
+               "print the scene's features, the passes a frame records and every pipeline variant "
+               "created, with its creation time and whether it came from the pipeline cache");
+  addSamplesOption(cmd, o.samples,
+                   "MSAA samples per pixel (overrides output.samples); the device's supported "
+                   "counts are listed by `shadelab info`");
+  cmd.add_option("--camera", o.camera,
+                 "glTF models: render from the file's camera N (0-based) instead of a camera "
+                 "framing the model")
+      ->check(CLI::Range(0, 1 << 20));
+  addDeviceOptions(cmd, o.device);
 }
 
 } // namespace
 
-Command addRenderCommand(CLI::App &app) {
-  auto o = std::make_shared<RenderOptions>();
-  CLI::App *cmd = app.add_subcommand("render", "render a scene offscreen and write an image");
-  cmd->add_option("scene", o->scene,
-                  "scene file (JSON, docs/scene-format.md) or glTF model (.gltf, .glb, "
-                  "docs/gltf.md)")
-      ->required();
-  cmd->add_option("-o,--output", o->output,
-                  "output image; the extension picks the format: .exr/.hdr/.pfm hold linear float "
-                  "values unclamped, others (.png, .jpg, .tif, ...) are 8-bit sRGB")
-      ->required();
-  cmd->add_option("--shading", o->shading,
-                  "override every object's method: flat, gouraud or phong");
-  cmd->add_option("--size", o->size, "override the output size, WIDTHxHEIGHT");
-  cmd->add_flag("--linear", o->linear,
-                "8-bit outputs hold the clamped linear values, not sRGB-encoded");
-  cmd->add_option("--frames", o->frames,
-                  "render N more frames after the first and print GPU (timestamp) and CPU times "
-                  "per frame, and shader invocation counts")
-      ->check(CLI::Range(0, 100000));
-  cmd->add_flag("--explain", o->explain,
-                "print the scene's features, the passes a frame records and every pipeline variant "
-                "created, with its creation time and whether it came from the pipeline cache");
-  cmd->add_option(
-         "--samples", o->samples,
-         "MSAA samples per pixel (overrides output.samples); the device's supported counts "
-         "are listed by `shadelab info`")
-      ->check(CLI::Range(1, 64));
-  cmd->add_option("--camera", o->camera,
-                  "glTF models: render from the file's camera N (0-based) instead of a camera "
-                  "framing the model")
-      ->check(CLI::Range(0, 1 << 20));
-  addDeviceOptions(*cmd, o->device);
-  return [o] { return runRender(*o); };
-}
+Command renderCommand(CLI::App &cmd) { return defineCommand(cmd, defineRenderOptions, runRender); }
 
 } // namespace sl::app

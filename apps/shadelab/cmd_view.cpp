@@ -58,11 +58,9 @@ int runView(const ViewCliOptions &o) {
   if (!loaded) return fail(loaded.error().message);
   ViewerOptions v;
   v.scene = std::move(*loaded);
-  if (!o.shading.empty()) {
-    v.shading = parseShadingMethod(o.shading);
-    if (!v.shading)
-      return fail(fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", o.shading));
-  }
+  Result<std::optional<ShadingMethod>> shading = parseShadingOption(o.shading);
+  if (!shading) return fail(shading.error().message);
+  v.shading = *shading;
   if (Result<void> ok = applySize(o.size, v.scene.output); !ok) return fail(ok.error().message);
   if (o.samples > 0) v.scene.output.samples = std::uint32_t(o.samples);
   if (!o.script.empty()) {
@@ -85,45 +83,37 @@ int runView(const ViewCliOptions &o) {
     std::printf("%u frames: gpu median %.3f ms (scene render, timestamps), cpu median %.3f ms per "
                 "frame (whole loop, present included)\n",
                 summary->frames, summary->medianGpuMs, summary->medianCpuMs);
-  if (summary->validationMessages > 0)
-    return fail(
-        fmt::format("{} Vulkan validation messages (see above)", summary->validationMessages));
-  return 0;
+  return unlessValidationFailed(summary->validationMessages);
+}
+
+void defineViewOptions(CLI::App &cmd, ViewCliOptions &o) {
+  addSceneArgument(cmd, o.scene,
+                   "scene file (JSON, docs/scene-format.md) or glTF model (.gltf, .glb)");
+  addShadingOption(cmd, o.shading,
+                   "override every object's method at start: flat, gouraud or phong");
+  cmd.add_option("--size", o.size, "initial window size, WIDTHxHEIGHT (default: the scene's)");
+  addSamplesOption(cmd, o.samples, "MSAA samples per pixel (overrides output.samples)");
+  cmd.add_flag("--no-vsync", o.noVsync, "present without waiting for vertical blank");
+  cmd.add_flag("--no-ui", o.noUi, "start with the ImGui panel hidden (H toggles it)");
+  cmd.add_option("--frames", o.frames,
+                 "scripted mode: after the script, render N frames, write --screenshot, exit")
+      ->check(CLI::Range(0, 1000000));
+  cmd.add_option("--screenshot", o.screenshot,
+                 "scripted mode: write the last frame's image (as `render` would) to this file");
+  cmd.add_option("--script", o.script,
+                 "replay input events from a file (docs/viewer.md), then exit");
+  CLI::Option *shaderSource =
+      cmd.add_option("--shader-source", o.shaderSource,
+                     "shader hot reload: watch this copy of shaders/ (NAME.vert|frag|comp and "
+                     "include/); default: the source tree's shaders/ when it exists");
+  cmd.add_flag("--no-hot-reload", o.noHotReload,
+               "do not watch the shader sources (no recompile on edit)")
+      ->excludes(shaderSource);
+  addDeviceOptions(cmd, o.device);
 }
 
 } // namespace
 
-Command addViewCommand(CLI::App &app) {
-  auto o = std::make_shared<ViewCliOptions>();
-  CLI::App *cmd = app.add_subcommand(
-      "view", "open a window on a scene: orbit, pan, zoom, fly; keys 1/2/3 switch flat, Gouraud, "
-              "Phong; P screenshot (docs/viewer.md)");
-  cmd->add_option("scene", o->scene,
-                  "scene file (JSON, docs/scene-format.md) or glTF model (.gltf, .glb)")
-      ->required();
-  cmd->add_option("--shading", o->shading,
-                  "override every object's method at start: flat, gouraud or phong");
-  cmd->add_option("--size", o->size, "initial window size, WIDTHxHEIGHT (default: the scene's)");
-  cmd->add_option("--samples", o->samples, "MSAA samples per pixel (overrides output.samples)")
-      ->check(CLI::Range(1, 64));
-  cmd->add_flag("--no-vsync", o->noVsync, "present without waiting for vertical blank");
-  cmd->add_flag("--no-ui", o->noUi, "start with the ImGui panel hidden (H toggles it)");
-  cmd->add_option("--frames", o->frames,
-                  "scripted mode: after the script, render N frames, write --screenshot, exit")
-      ->check(CLI::Range(0, 1000000));
-  cmd->add_option("--screenshot", o->screenshot,
-                  "scripted mode: write the last frame's image (as `render` would) to this file");
-  cmd->add_option("--script", o->script,
-                  "replay input events from a file (docs/viewer.md), then exit");
-  CLI::Option *shaderSource =
-      cmd->add_option("--shader-source", o->shaderSource,
-                      "shader hot reload: watch this copy of shaders/ (NAME.vert|frag|comp and "
-                      "include/); default: the source tree's shaders/ when it exists");
-  cmd->add_flag("--no-hot-reload", o->noHotReload,
-                "do not watch the shader sources (no recompile on edit)")
-      ->excludes(shaderSource);
-  addDeviceOptions(*cmd, o->device);
-  return [o] { return runView(*o); };
-}
+Command viewCommand(CLI::App &cmd) { return defineCommand(cmd, defineViewOptions, runView); }
 
 } // namespace sl::app

@@ -1,18 +1,47 @@
 #pragma once
 // The subcommands of the shadelab executable. Each registers its options on the CLI11 app and
 // returns a function that runs it, giving the process exit status. The apps are thin: they parse
-// arguments and call the engine.
+// arguments and call the engine. What several commands share (options, messages) is here, so that
+// each is written, and worded, once.
+#include <cstdint>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "core/result.h"
+#include "gpu/context.h"
 #include "scene/scene.h"
 
 namespace sl::app {
 
 using Command = std::function<int()>;
+
+// Each command file defines its options on the subcommand main.cpp created (kCommands there names
+// and summarises them) and returns what runs the command once the line is parsed.
+Command renderCommand(CLI::App &cmd);    // cmd_render.cpp
+Command infoCommand(CLI::App &cmd);      // cmd_info.cpp
+Command referenceCommand(CLI::App &cmd); // cmd_reference.cpp: the exact CPU reference image
+Command compareCommand(CLI::App &cmd);   // cmd_compare.cpp: image metrics and heat-map
+Command checkCommand(CLI::App &cmd);     // cmd_check.cpp: the numerical hard-case checker
+Command benchCommand(CLI::App &cmd);     // cmd_bench.cpp: the accuracy-vs-time benchmark
+Command viewCommand(CLI::App &cmd);      // cmd_view.cpp: the interactive window
+Command batchCommand(CLI::App &cmd);     // cmd_batch.cpp: many renders from a job file
+
+// `define` registers the options on a value that lives as long as the returned command, which
+// runs `run` on it.
+template <class Options>
+Command defineCommand(CLI::App &cmd, void (*define)(CLI::App &, Options &),
+                      int (*run)(const Options &)) {
+  auto options = std::make_shared<Options>();
+  define(cmd, *options);
+  return [options, run] { return run(*options); };
+}
+
+// ---- options more than one command takes
+// ---------------------------------------------------------
 
 // Options every GPU subcommand takes.
 struct DeviceOptions {
@@ -20,20 +49,32 @@ struct DeviceOptions {
   bool validation = false;
 };
 void addDeviceOptions(CLI::App &cmd, DeviceOptions &options);
+ContextOptions contextOptions(const DeviceOptions &options);
 
-Command addRenderCommand(CLI::App &app);    // cmd_render.cpp
-Command addInfoCommand(CLI::App &app);      // cmd_info.cpp
-Command addReferenceCommand(CLI::App &app); // cmd_reference.cpp: the exact CPU reference image
-Command addCompareCommand(CLI::App &app);   // cmd_compare.cpp: image metrics and heat-map
-Command addCheckCommand(CLI::App &app);     // cmd_check.cpp: the numerical hard-case checker
-Command addBenchCommand(CLI::App &app);     // cmd_bench.cpp: the accuracy-vs-time benchmark
-Command addViewCommand(CLI::App &app);      // cmd_view.cpp: the interactive window
-Command addBatchCommand(CLI::App &app);     // cmd_batch.cpp: many renders from a job file
+// The required positional argument "scene" and the required -o,--output.
+void addSceneArgument(CLI::App &cmd, std::string &scene, const std::string &help);
+void addOutputOption(CLI::App &cmd, std::string &output, const std::string &help);
+// --size WIDTHxHEIGHT (applySize) and --linear, as render and reference word them.
+void addOutputSizeOption(CLI::App &cmd, std::string &size);
+void addLinearFlag(CLI::App &cmd, bool &linear);
+// --shading NAME (parseShadingOption) and --samples N (MSAA, 1..64), each command's wording.
+void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &help);
+void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help);
 
 // --size WIDTHxHEIGHT: overrides the output size (each in 1..kMaxImageExtent); empty leaves it.
 Result<void> applySize(const std::string &text, Output &output);
 
+// --shading NAME: the method, or none for an empty name.
+Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name);
+
+// ---- messages and exit status
+// --------------------------------------------------------------------
+
 // Prints "shadelab: error: MESSAGE" and returns the failure exit status.
 int fail(const std::string &message);
+
+// `status`, unless the Vulkan validation layer reported messages: then it says how many and
+// fails.
+int unlessValidationFailed(std::uint32_t validationMessages, int status = 0);
 
 } // namespace sl::app

@@ -1,44 +1,52 @@
 // shadelab: one executable, one subcommand per job (render, info, reference, compare, check,
 // bench).
-#include <cstdio>
 #include <map>
 
 #include "apps/shadelab/commands.h"
 #include "core/log.h"
-#include "io/scene_loader.h"
 
-#include <fmt/format.h>
+namespace {
 
-namespace sl::app {
+// The subcommands, in --help's order, with their one-line summaries.
+struct CommandEntry {
+  const char *name;
+  const char *summary;
+  sl::app::Command (*define)(CLI::App &cmd);
+};
 
-void addDeviceOptions(CLI::App &cmd, DeviceOptions &o) {
-  cmd.add_option("--device", o.device,
-                 "Vulkan device: index or part of the name (see `shadelab info`); default: "
-                 "$SHADELAB_DEVICE, else discrete > integrated > CPU");
-  cmd.add_flag("--validation", o.validation,
-               "enable VK_LAYER_KHRONOS_validation (also SHADELAB_VALIDATION=1)");
-}
+const CommandEntry kCommands[] = {
+    {"render", "render a scene offscreen and write an image", sl::app::renderCommand},
+    {"info", "list the Vulkan devices and the chosen one's limits", sl::app::infoCommand},
+    {"reference",
+     "render the exact CPU reference image: rays cast in double precision against the analytic "
+     "surfaces (no tessellation, no GPU)",
+     sl::app::referenceCommand},
+    {"compare",
+     "compare two images of the same size: RMSE, PSNR, max and 99th-percentile per-pixel error "
+     "(the largest of |R|, |G|, |B| differences), coverage mismatches (alpha > 0.5 in exactly "
+     "one) and NaN/Inf pixels. .exr/.hdr/.pfm are read as stored: linear float with alpha = "
+     "coverage; 8-bit files (.png, .jpg, ...) are decoded from sRGB to linear, alpha 1 where they "
+     "have none. Exit status: 0 compared, 1 error, 3 --max-error exceeded",
+     sl::app::compareCommand},
+    {"check",
+     "render scenes with each pipeline into float and check them: no NaN/Inf, no negatives, the "
+     "analytic bound, and the CPU reference (docs/robustness.md)",
+     sl::app::checkCommand},
+    {"bench",
+     "measure each pipeline's error against the exact reference and its GPU time, across "
+     "tessellation, resolution and light count, and what each effect costs",
+     sl::app::benchCommand},
+    {"view",
+     "open a window on a scene: orbit, pan, zoom, fly; keys 1/2/3 switch flat, Gouraud, Phong; P "
+     "screenshot (docs/viewer.md)",
+     sl::app::viewCommand},
+    {"batch",
+     "render the jobs of a job file (turntables, camera paths, shading methods) to image files; "
+     "shardable across workers (docs/batch.md)",
+     sl::app::batchCommand},
+};
 
-Result<void> applySize(const std::string &text, Output &output) {
-  if (text.empty()) return {};
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
-  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
-    return Error{
-        fmt::format("--size: {}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
-  output.width = w;
-  output.height = h;
-  return {};
-}
-
-int fail(const std::string &message) {
-  std::fprintf(stderr, "shadelab: error: %s\n", message.c_str());
-  return 1;
-}
-
-} // namespace sl::app
+} // namespace
 
 int main(int argc, char **argv) {
   CLI::App app{
@@ -52,19 +60,10 @@ int main(int argc, char **argv) {
     return std::string("shadelab: error: ") + e.what() + " (see --help)\n";
   });
   std::map<CLI::App *, sl::app::Command> commands;
-  auto add = [&](sl::app::Command (*f)(CLI::App &)) {
-    const std::size_t before = app.get_subcommands({}).size();
-    sl::app::Command run = f(app);
-    commands[app.get_subcommands({})[before]] = run;
-  };
-  add(sl::app::addRenderCommand);
-  add(sl::app::addInfoCommand);
-  add(sl::app::addReferenceCommand);
-  add(sl::app::addCompareCommand);
-  add(sl::app::addCheckCommand);
-  add(sl::app::addBenchCommand);
-  add(sl::app::addViewCommand);
-  add(sl::app::addBatchCommand);
+  for (const CommandEntry &c : kCommands) {
+    CLI::App *sub = app.add_subcommand(c.name, c.summary);
+    commands[sub] = c.define(*sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

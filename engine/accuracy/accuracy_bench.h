@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "gpu/context.h"
 #include "gpu/timestamps.h"
 #include "image/metrics.h"
 #include "scene/scene.h"
@@ -38,8 +39,7 @@ struct BenchOptions {
   int warmup = 3;
   bool sweeps = true;  // the tessellation / resolution / lights sweeps
   bool effects = true; // the effects section (its scene: data/scenes/default.json)
-  std::string device;
-  bool validation = false;
+  ContextOptions device;
 };
 
 struct BenchRow {

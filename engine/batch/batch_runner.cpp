@@ -18,6 +18,7 @@
 #include "batch/job_scene.h"
 #include "batch/worker_pool.h"
 #include "image/image_io.h"
+#include "render/gpu_session.h"
 #include "render/render_frame.h"
 #include "shading/pack.h"
 
@@ -70,7 +71,7 @@ private:
   }, oldTerm_{};
 };
 
-// ---- the GPU, created on first use and torn down in one place ----------------------------------
+// ---- the GPU, started on first use; one session, torn down in one place ------------------------
 
 // Which file a GpuScene was uploaded from: consecutive jobs on one unchanged scene file share it.
 struct SceneFileKey {
@@ -87,56 +88,27 @@ SceneFileKey sceneFileKey(const fs::path &path) {
   return key;
 }
 
-struct GpuSession {
-  GpuContext context;
-  Renderer renderer;
-  GpuScene scene; // the current job's, kept for the next job if it renders the same file
+// The GPU session, started on the first job that renders, and the file its scene came from.
+struct BatchGpu {
+  GpuSession session;
   SceneFileKey sceneKey;
-  OffscreenTarget target;
-  ~GpuSession() {
-    if (renderer.context) {
-      destroyOffscreenTarget(context, target);
-      destroyGpuScene(renderer, scene);
-      destroyRenderer(renderer);
-    }
-    destroyContext(context);
-  }
 };
-
-Result<void> startGpu(GpuSession &gpu, const ContextOptions &options) {
-  Result<GpuContext> context = createContext(options);
-  if (!context) return context.error();
-  gpu.context = std::move(*context);
-  Result<Renderer> renderer = createRenderer(gpu.context);
-  if (!renderer) return renderer.error();
-  gpu.renderer = std::move(*renderer);
-  return {};
-}
-
-void useTarget(GpuSession &gpu, VkExtent2D extent, ColorFormat format, std::uint32_t samples) {
-  OffscreenTarget &t = gpu.target;
-  if (t.color.image && t.extent.width == extent.width && t.extent.height == extent.height &&
-      t.format == format && std::uint32_t(t.samples) == samples)
-    return;
-  destroyOffscreenTarget(gpu.context, t); // every frame has completed: renderFrame waits
-  t = createOffscreenTarget(gpu.context, extent, format, samples);
-}
 
 // Uploads the job's scene, or keeps the one uploaded for the previous job from the same file:
 // the geometry is the same and only the materials (which the draws carry) may differ.
-void useScene(GpuSession &gpu, const BatchJob &job, const Scene &scene) {
+void useJobScene(BatchGpu &gpu, const BatchJob &job, const Scene &scene) {
   const SceneFileKey key = sceneFileKey(job.scene);
-  if (gpu.scene.descriptorPool && gpu.sceneKey == key &&
-      gpu.scene.draws.size() == scene.objects.size()) {
-    for (DrawItem &d : gpu.scene.draws) {
+  GpuScene &uploaded = gpu.session.scene;
+  if (uploaded.descriptorPool && gpu.sceneKey == key &&
+      uploaded.draws.size() == scene.objects.size()) {
+    for (DrawItem &d : uploaded.draws) {
       const Material &m = scene.materials.at(scene.objects.at(d.objectIndex).material);
       d.material = packMaterial(m);
       d.specular = m.specularModel;
     }
     return;
   }
-  destroyGpuScene(gpu.renderer, gpu.scene);
-  gpu.scene = uploadScene(gpu.renderer, scene);
+  useScene(gpu.session, scene);
   gpu.sceneKey = key;
 }
 
@@ -200,7 +172,7 @@ struct Run {
   StopSignals signals;
   std::atomic<bool> failFastStop{false};
   std::unique_ptr<BatchProgress> progress;
-  GpuSession gpu;
+  BatchGpu gpu;
   Clock::time_point start = Clock::now(), firstWrite{}, lastWrite{};
   bool announcedStop = false;
 
@@ -277,31 +249,32 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   if (!prepared) return prepared.error();
   JobScene &js = *prepared;
   if (Result<void> ok = prepareOutputs(run, job); !ok) return ok;
-  if (!run.gpu.renderer.context)
-    if (Result<void> ok = startGpu(run.gpu, run.options.device); !ok) {
+  GpuSession &gpu = run.gpu.session;
+  if (!sessionStarted(gpu))
+    if (Result<void> ok = startSession(gpu, run.options.device); !ok) {
       run.report.error = ok.error().message;
       run.failFastStop = true; // without a device no job can run
       return ok;
     }
   const VkExtent2D extent{js.scene.output.width, js.scene.output.height};
-  const std::uint32_t maxDim = run.gpu.context.properties.limits.maxImageDimension2D;
+  const std::uint32_t maxDim = gpu.context.properties.limits.maxImageDimension2D;
   if (extent.width > maxDim || extent.height > maxDim)
     return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}",
                              spec.scene.string(), extent.width, extent.height, maxDim)};
   const std::uint32_t samples = js.scene.output.samples;
-  if (Result<void> ok = checkSampleCount(run.gpu.context, samples); !ok)
+  if (Result<void> ok = checkSampleCount(gpu.context, samples); !ok)
     return spec.samples ? fileError(run.file.path, spec.fieldPath + ".samples", ok.error().message)
                         : fileError(spec.scene, "output.samples", ok.error().message);
 
-  useScene(run.gpu, spec, js.scene); // once for all its frames
+  useJobScene(run.gpu, spec, js.scene); // once for all its frames
   for (std::size_t i : job.todo) {
     if (run.stopRequested()) break;
     const WorkItem &item = run.items[i];
-    useTarget(run.gpu, extent, targetFormat(item.output, spec.linear), samples);
+    useTarget(gpu, extent, targetFormat(item.output, spec.linear), samples);
     js.scene.camera = js.cameras[item.frame];
-    renderFrame(run.gpu.renderer, run.gpu.scene, js.scene, run.gpu.target,
+    renderFrame(gpu.renderer, gpu.scene, js.scene, gpu.target,
                 FrameOptions{.shading = item.shading});
-    auto pixels = std::make_shared<FramePixels>(copyPixels(run.gpu.target));
+    auto pixels = std::make_shared<FramePixels>(copyPixels(gpu.target));
     pool.submit([&run, slot, i, pixels] { finishFrame(run, slot, i, *pixels); });
   }
   return {};
@@ -346,13 +319,13 @@ void finishReport(Run &run) {
   if (r.rendered >= 2 && run.lastWrite > run.firstWrite)
     r.framesPerSecond = double(r.rendered - 1) / secondsBetween(run.firstWrite, run.lastWrite);
   r.stopSignal = run.signals.received();
-  if (run.gpu.context.validation->total() > 0 && r.error.empty())
-    r.error = fmt::format("{} Vulkan validation messages (see above)",
-                          run.gpu.context.validation->total());
-  r.pipelinesCreated = run.gpu.renderer.creations.size();
-  r.pipelineCacheHits = std::size_t(
-      std::count_if(run.gpu.renderer.creations.begin(), run.gpu.renderer.creations.end(),
-                    [](const PipelineCreation &c) { return c.cacheHit; }));
+  const GpuSession &gpu = run.gpu.session;
+  if (validationMessages(gpu) > 0 && r.error.empty())
+    r.error = fmt::format("{} Vulkan validation messages (see above)", validationMessages(gpu));
+  r.pipelinesCreated = gpu.renderer.creations.size();
+  r.pipelineCacheHits =
+      std::size_t(std::count_if(gpu.renderer.creations.begin(), gpu.renderer.creations.end(),
+                                [](const PipelineCreation &c) { return c.cacheHit; }));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   r.peakMemoryMiB = double(usage.ru_maxrss) / 1024.0; // KiB on Linux

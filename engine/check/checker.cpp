@@ -7,9 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "gpu/offscreen_target.h"
+#include "image/metrics.h"
 #include "reference/raster_reference.h"
-#include "render/gpu_scene.h"
 #include "render/render_frame.h"
 #include "scene/object_mesh.h"
 #include "scene/primitives.h"
@@ -98,26 +97,25 @@ double maxAttenuation(const Light &light, double distance) {
 }
 
 // Pixels to leave out of the comparison: within one pixel of a coverage change in either image,
-// and the case's optional step and light masks.
-std::vector<bool> comparisonMask(const Scene &scene, const ImageF &gpu, const ImageF &ref,
-                                 const CheckOptions &o) {
+// which selectPixels leaves out, and the case's optional step and light masks, made here.
+std::vector<bool> caseMask(const Scene &scene, const ImageF &ref, const CheckOptions &o) {
   const int w = int(ref.width), h = int(ref.height);
   std::vector<bool> masked(ref.pixels.size(), false);
   auto idx = [w](int x, int y) { return std::size_t(y) * w + x; };
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const glm::vec4 &r = ref.at(x, y);
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-          if (!isCovered(ref.at(xx, yy)) || !isCovered(gpu.at(xx, yy))) masked[idx(x, y)] = true;
-          if (o.stepMask > 0.0f && isCovered(r) && isCovered(ref.at(xx, yy)) &&
-              pixelError(glm::vec3(ref.at(xx, yy)), glm::vec3(r)) > o.stepMask &&
-              pixelError(glm::vec3(r), glm::vec3(ref.at(xx, yy))) > o.stepMask)
-            masked[idx(x, y)] = true;
-        }
-    }
+  if (o.stepMask > 0.0f)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const glm::vec4 &r = ref.at(x, y);
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+            if (isCovered(r) && isCovered(ref.at(xx, yy)) &&
+                pixelError(glm::vec3(ref.at(xx, yy)), glm::vec3(r)) > o.stepMask &&
+                pixelError(glm::vec3(r), glm::vec3(ref.at(xx, yy))) > o.stepMask)
+              masked[idx(x, y)] = true;
+          }
+      }
   if (o.lightMask > 0.0f) {
     const glm::mat4 viewProj =
         projectionMatrix(scene.camera, float(w) / float(h)) * viewMatrix(scene.camera);
@@ -135,22 +133,25 @@ std::vector<bool> comparisonMask(const Scene &scene, const ImageF &gpu, const Im
   return masked;
 }
 
+// Compares where both images are covered, away from coverage changes in either (sub-pixel
+// differences between the rasterisers) and the case's masks.
 void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &ref,
                           const CheckOptions &o, MethodCheck &m) {
   m.compared = true;
-  const std::vector<bool> masked = comparisonMask(scene, gpu, ref, o);
+  const std::vector<bool> masked = caseMask(scene, ref, o);
+  const PixelSelection selection = selectPixels(gpu, ref,
+                                                {.mask = CompareMask::BothCovered,
+                                                 .edges = EdgeMargin::AroundEither,
+                                                 .covers = isCovered,
+                                                 .exclude = &masked});
+  m.coverageDiff = selection.coverageMismatch;
+  m.maskedPixels = selection.excluded;
   std::vector<float> errors;
-  errors.reserve(ref.pixels.size());
+  errors.reserve(selection.count);
   for (std::uint32_t y = 0; y < ref.height; ++y)
     for (std::uint32_t x = 0; x < ref.width; ++x) {
       const std::size_t i = std::size_t(y) * ref.width + x;
-      const bool g = isCovered(gpu.pixels[i]), r = isCovered(ref.pixels[i]);
-      if (g != r) ++m.coverageDiff;
-      if (!g || !r) continue;
-      if (masked[i]) {
-        ++m.maskedPixels;
-        continue;
-      }
+      if (!selection.compared[i]) continue;
       const float e = pixelError(glm::vec3(gpu.pixels[i]), glm::vec3(ref.pixels[i]),
                                  localSlope(ref, int(x), int(y)));
       m.rawMaxError =
@@ -322,18 +323,17 @@ Scene withSentinelBackground(const Scene &scene) {
   return s;
 }
 
-CheckResult checkScene(Renderer &renderer, const Scene &original, const CheckOptions &o) {
+CheckResult checkScene(GpuSession &session, const Scene &original, const CheckOptions &o) {
   const Scene scene = withSentinelBackground(original);
-  const GpuContext &context = *renderer.context;
   const glm::vec3 bound = analyticBound(scene, o.meshes);
   const bool compare = o.compare && !o.meshes;
-  GpuScene gpuScene = uploadScene(renderer, scene, o.meshes);
-  OffscreenTarget target = createOffscreenTarget(context, {scene.output.width, scene.output.height},
-                                                 ColorFormat::Float32, 1);
+  useScene(session, scene, o.meshes);
+  useTarget(session, {scene.output.width, scene.output.height}, ColorFormat::Float32, 1);
   CheckResult result;
   for (ShadingMethod method : o.methods) {
-    renderFrame(renderer, gpuScene, scene, target, {.shading = method, .naive = o.naive});
-    ImageF gpu = readbackImage(target);
+    renderFrame(session.renderer, session.scene, scene, session.target,
+                {.shading = method, .naive = o.naive});
+    ImageF gpu = readbackImage(session.target);
     ImageF ref;
     if (compare) ref = renderRasterReference(scene, {.shading = method});
     MethodCheck m = checkImage(scene, method, gpu, compare ? &ref : nullptr, bound, o);
@@ -343,8 +343,6 @@ CheckResult checkScene(Renderer &renderer, const Scene &original, const CheckOpt
     }
     result.methods.push_back(std::move(m));
   }
-  destroyOffscreenTarget(context, target);
-  destroyGpuScene(renderer, gpuScene);
   return result;
 }
 

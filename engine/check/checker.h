@@ -30,7 +30,7 @@
 #include <glm/glm.hpp>
 
 #include "core/float_image.h"
-#include "render/renderer.h"
+#include "render/gpu_session.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
 
@@ -104,9 +104,10 @@ struct CheckResult {
   bool passed() const;
 };
 
-// Renders and checks `scene` (see the top of this file). Any Vulkan validation message the
-// renderer's context counts meanwhile is left to the caller to report.
-CheckResult checkScene(Renderer &renderer, const Scene &scene, const CheckOptions &options = {});
+// Renders and checks `scene` (see the top of this file) in the session's scene and target, which
+// hold it afterwards. Any Vulkan validation message the session counts meanwhile is left to the
+// caller to report.
+CheckResult checkScene(GpuSession &session, const Scene &scene, const CheckOptions &options = {});
 
 // ---- the pieces, usable on their own (and self-tested) ------------------------------------------
 

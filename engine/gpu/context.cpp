@@ -99,25 +99,10 @@ Result<std::uint32_t> chooseDevice(const std::vector<DeviceDescription> &devices
   return *best;
 }
 
-} // namespace
-
-const char *toString(VkPhysicalDeviceType type) {
-  switch (type) {
-  case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
-    return "discrete GPU";
-  case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
-    return "integrated GPU";
-  case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
-    return "virtual GPU";
-  case VK_PHYSICAL_DEVICE_TYPE_CPU:
-    return "CPU";
-  default:
-    return "other";
-  }
-}
-
-Result<GpuContext> createContext(const ContextOptions &options) {
-  GpuContext c;
+// Whether to enable the validation layer: asked for (options or SHADELAB_VALIDATION=1), or a Debug
+// build with the layer installed (SHADELAB_VALIDATION=0 opts out). Asked for without the layer is
+// an error.
+Result<bool> wantsValidation(const ContextOptions &options) {
   const char *kValidationLayer = "VK_LAYER_KHRONOS_validation";
   bool validation = options.validation;
   if (const char *env = std::getenv("SHADELAB_VALIDATION"); env && std::strcmp(env, "1") == 0)
@@ -131,14 +116,18 @@ Result<GpuContext> createContext(const ContextOptions &options) {
   if (!validation && !(envOff && std::strcmp(envOff, "0") == 0) && hasLayer(kValidationLayer))
     validation = true;
 #endif
+  return validation;
+}
 
+// The instance and, with validation, the layer and its messenger, which counts into c.validation.
+Result<void> createInstance(GpuContext &c, const ContextOptions &options, bool validation) {
   const VkApplicationInfo app{.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO,
                               .pApplicationName = options.application.c_str(),
                               .pEngineName = "shadelab",
                               .apiVersion = VK_API_VERSION_1_3};
   std::vector<const char *> layers, extensions;
   if (validation) {
-    layers.push_back(kValidationLayer);
+    layers.push_back("VK_LAYER_KHRONOS_validation");
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
   extensions.insert(extensions.end(), options.instanceExtensions.begin(),
@@ -168,12 +157,20 @@ Result<GpuContext> createContext(const ContextOptions &options) {
         vkGetInstanceProcAddr(c.instance, "vkCreateDebugUtilsMessengerEXT"));
     VK_CHECK(create(c.instance, &messengerInfo, nullptr, &c.messenger));
   }
+  return {};
+}
 
+std::vector<VkPhysicalDevice> physicalDevices(VkInstance instance) {
   std::uint32_t count = 0;
-  vkEnumeratePhysicalDevices(c.instance, &count, nullptr);
+  vkEnumeratePhysicalDevices(instance, &count, nullptr);
   std::vector<VkPhysicalDevice> physical(count);
-  vkEnumeratePhysicalDevices(c.instance, &count, physical.data());
-  for (std::uint32_t i = 0; i < count; ++i) {
+  vkEnumeratePhysicalDevices(instance, &count, physical.data());
+  return physical;
+}
+
+// Every device the instance reports, into c.devices.
+void describeDevices(GpuContext &c, const std::vector<VkPhysicalDevice> &physical) {
+  for (std::uint32_t i = 0; i < physical.size(); ++i) {
     VkPhysicalDeviceDriverProperties driver{
         .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
     VkPhysicalDeviceProperties2 props{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
@@ -187,15 +184,24 @@ Result<GpuContext> createContext(const ContextOptions &options) {
                          .usable = props.properties.apiVersion >= VK_API_VERSION_1_3 &&
                                    findQueueFamily(physical[i]).has_value()});
   }
-  std::string selector = options.device;
-  if (const char *env = std::getenv("SHADELAB_DEVICE"); selector.empty() && env) selector = env;
-  Result<std::uint32_t> chosen = chooseDevice(c.devices, selector);
-  if (!chosen) {
-    destroyContext(c);
-    return chosen.error();
-  }
-  c.chosen = c.devices[*chosen];
-  c.physicalDevice = physical[*chosen];
+}
+
+bool hasDeviceExtension(VkPhysicalDevice device, const char *name) {
+  std::uint32_t n = 0;
+  vkEnumerateDeviceExtensionProperties(device, nullptr, &n, nullptr);
+  std::vector<VkExtensionProperties> available(n);
+  vkEnumerateDeviceExtensionProperties(device, nullptr, &n, available.data());
+  return std::any_of(available.begin(), available.end(), [&](const VkExtensionProperties &e) {
+    return std::strcmp(e.extensionName, name) == 0;
+  });
+}
+
+// The logical device on `physical`, c.devices[index], with its one queue and the one-shot command
+// pool; the features shadelab uses where the device has them (anisotropy, pipeline statistics).
+Result<void> createDevice(GpuContext &c, VkPhysicalDevice physical, std::uint32_t index,
+                          const ContextOptions &options) {
+  c.chosen = c.devices[index];
+  c.physicalDevice = physical;
   c.queueFamily = *findQueueFamily(c.physicalDevice);
   vkGetPhysicalDeviceProperties(c.physicalDevice, &c.properties);
   vkGetPhysicalDeviceMemoryProperties(c.physicalDevice, &c.memoryProperties);
@@ -215,20 +221,9 @@ Result<GpuContext> createContext(const ContextOptions &options) {
       .maintenance4 = VK_TRUE};
   std::vector<const char *> deviceExtensions;
   if (options.swapchain) {
-    std::uint32_t n = 0;
-    vkEnumerateDeviceExtensionProperties(c.physicalDevice, nullptr, &n, nullptr);
-    std::vector<VkExtensionProperties> available(n);
-    vkEnumerateDeviceExtensionProperties(c.physicalDevice, nullptr, &n, available.data());
-    const bool has =
-        std::any_of(available.begin(), available.end(), [](const VkExtensionProperties &e) {
-          return std::strcmp(e.extensionName, VK_KHR_SWAPCHAIN_EXTENSION_NAME) == 0;
-        });
-    if (!has) {
-      const std::string name = c.chosen.name;
-      destroyContext(c);
-      return Error{fmt::format("device '{}' cannot present to a window (no {})", name,
+    if (!hasDeviceExtension(c.physicalDevice, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
+      return Error{fmt::format("device '{}' cannot present to a window (no {})", c.chosen.name,
                                VK_KHR_SWAPCHAIN_EXTENSION_NAME)};
-    }
     deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
   }
   const float priority = 1.0f;
@@ -245,16 +240,51 @@ Result<GpuContext> createContext(const ContextOptions &options) {
                                       .ppEnabledExtensionNames = deviceExtensions.data(),
                                       .pEnabledFeatures = &enabled};
   if (VkResult r = vkCreateDevice(c.physicalDevice, &deviceInfo, nullptr, &c.device);
-      r != VK_SUCCESS) {
-    const std::string name = c.chosen.name;
-    destroyContext(c);
-    return Error{fmt::format("cannot create a device on '{}': {}", name, vkResultName(r))};
-  }
+      r != VK_SUCCESS)
+    return Error{fmt::format("cannot create a device on '{}': {}", c.chosen.name, vkResultName(r))};
   vkGetDeviceQueue(c.device, c.queueFamily, 0, &c.queue);
   const VkCommandPoolCreateInfo poolInfo{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
                                          .flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT,
                                          .queueFamilyIndex = c.queueFamily};
   VK_CHECK(vkCreateCommandPool(c.device, &poolInfo, nullptr, &c.oneShotPool));
+  return {};
+}
+
+} // namespace
+
+const char *toString(VkPhysicalDeviceType type) {
+  switch (type) {
+  case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+    return "discrete GPU";
+  case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+    return "integrated GPU";
+  case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+    return "virtual GPU";
+  case VK_PHYSICAL_DEVICE_TYPE_CPU:
+    return "CPU";
+  default:
+    return "other";
+  }
+}
+
+Result<GpuContext> createContext(const ContextOptions &options) {
+  GpuContext c;
+  Result<bool> validation = wantsValidation(options);
+  if (!validation) return validation.error();
+  if (Result<void> ok = createInstance(c, options, *validation); !ok) return ok.error();
+  const std::vector<VkPhysicalDevice> physical = physicalDevices(c.instance);
+  describeDevices(c, physical);
+  std::string selector = options.device;
+  if (const char *env = std::getenv("SHADELAB_DEVICE"); selector.empty() && env) selector = env;
+  Result<std::uint32_t> chosen = chooseDevice(c.devices, selector);
+  if (!chosen) {
+    destroyContext(c);
+    return chosen.error();
+  }
+  if (Result<void> ok = createDevice(c, physical[*chosen], *chosen, options); !ok) {
+    destroyContext(c);
+    return ok.error();
+  }
   log::info("device: {} ({}, {})", c.chosen.name, toString(c.chosen.type), c.chosen.driver);
   return c;
 }

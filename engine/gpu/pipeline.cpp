@@ -44,6 +44,52 @@ struct Feedback {
   }
 };
 
+// Binding 0 and the attributes the description asks for. Holds what its `info` points to: not
+// copyable.
+struct VertexInput {
+  VkVertexInputBindingDescription binding{};
+  std::vector<VkVertexInputAttributeDescription> attributes;
+  VkPipelineVertexInputStateCreateInfo info{};
+
+  explicit VertexInput(const GraphicsPipelineDesc &desc) {
+    binding = {
+        .binding = 0, .stride = desc.vertexLayout.stride, .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
+    if (desc.vertexInputs & kVertexPosition)
+      attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, desc.vertexLayout.position});
+    if (desc.vertexInputs & kVertexNormal)
+      attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, desc.vertexLayout.normal});
+    if (desc.vertexInputs & kVertexUv)
+      attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, desc.vertexLayout.uv});
+    info = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+            .vertexBindingDescriptionCount = attributes.empty() ? 0u : 1u,
+            .pVertexBindingDescriptions = &binding,
+            .vertexAttributeDescriptionCount = std::uint32_t(attributes.size()),
+            .pVertexAttributeDescriptions = attributes.data()};
+  }
+  VertexInput(const VertexInput &) = delete;
+  VertexInput &operator=(const VertexInput &) = delete;
+};
+
+// No blending; one colour attachment, or none for a depth-only pipeline (colorFormat UNDEFINED:
+// the shadow pass). Holds what its `info` points to: not copyable.
+struct ColorBlend {
+  VkPipelineColorBlendAttachmentState attachment{};
+  VkPipelineColorBlendStateCreateInfo info{};
+
+  explicit ColorBlend(const GraphicsPipelineDesc &desc) {
+    attachment = {.blendEnable = VK_FALSE,
+                  .colorWriteMask = desc.colorWrite
+                                        ? VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                              VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT
+                                        : VkColorComponentFlags(0)};
+    info = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+            .attachmentCount = desc.colorFormat == VK_FORMAT_UNDEFINED ? 0u : 1u,
+            .pAttachments = &attachment};
+  }
+  ColorBlend(const ColorBlend &) = delete;
+  ColorBlend &operator=(const ColorBlend &) = delete;
+};
+
 } // namespace
 
 VkPipelineLayout createPipelineLayout(const GpuContext &c,
@@ -77,21 +123,7 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
        .pName = "main",
        .pSpecializationInfo = &spec.info}};
 
-  const VkVertexInputBindingDescription binding{
-      .binding = 0, .stride = desc.vertexLayout.stride, .inputRate = VK_VERTEX_INPUT_RATE_VERTEX};
-  std::vector<VkVertexInputAttributeDescription> attributes;
-  if (desc.vertexInputs & kVertexPosition)
-    attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, desc.vertexLayout.position});
-  if (desc.vertexInputs & kVertexNormal)
-    attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, desc.vertexLayout.normal});
-  if (desc.vertexInputs & kVertexUv)
-    attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, desc.vertexLayout.uv});
-  const VkPipelineVertexInputStateCreateInfo vertexInput{
-      .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
-      .vertexBindingDescriptionCount = attributes.empty() ? 0u : 1u,
-      .pVertexBindingDescriptions = &binding,
-      .vertexAttributeDescriptionCount = std::uint32_t(attributes.size()),
-      .pVertexAttributeDescriptions = attributes.data()};
+  const VertexInput vertexInput(desc);
   const VkPipelineInputAssemblyStateCreateInfo inputAssembly{
       .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
       .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
@@ -113,17 +145,8 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
       .depthTestEnable = VK_TRUE,
       .depthWriteEnable = desc.depthWrite ? VK_TRUE : VK_FALSE,
       .depthCompareOp = desc.depthCompare};
-  const VkPipelineColorBlendAttachmentState blendAttachment{
-      .blendEnable = VK_FALSE,
-      .colorWriteMask = desc.colorWrite ? VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                                              VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT
-                                        : VkColorComponentFlags(0)};
-  // colorFormat UNDEFINED: a depth-only pipeline (the shadow pass), no colour attachment.
-  const std::uint32_t colorAttachments = desc.colorFormat == VK_FORMAT_UNDEFINED ? 0u : 1u;
-  const VkPipelineColorBlendStateCreateInfo blend{
-      .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-      .attachmentCount = colorAttachments,
-      .pAttachments = &blendAttachment};
+  const ColorBlend blend(desc);
+  const std::uint32_t colorAttachments = blend.info.attachmentCount;
   const VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
                                           VK_DYNAMIC_STATE_FRONT_FACE};
   const VkPipelineDynamicStateCreateInfo dynamic{
@@ -141,13 +164,13 @@ VkPipeline createGraphicsPipeline(const GpuContext &c, const GraphicsPipelineDes
                                           .pNext = &rendering,
                                           .stageCount = desc.fragmentShader ? 2u : 1u,
                                           .pStages = stages,
-                                          .pVertexInputState = &vertexInput,
+                                          .pVertexInputState = &vertexInput.info,
                                           .pInputAssemblyState = &inputAssembly,
                                           .pViewportState = &viewport,
                                           .pRasterizationState = &raster,
                                           .pMultisampleState = &multisample,
                                           .pDepthStencilState = &depth,
-                                          .pColorBlendState = &blend,
+                                          .pColorBlendState = &blend.info,
                                           .pDynamicState = &dynamic,
                                           .layout = desc.layout};
   VkPipeline pipeline;

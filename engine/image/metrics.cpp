@@ -30,8 +30,6 @@ bool isFinitePixel(const glm::vec4 &p) {
   return isFiniteBits(p.r) && isFiniteBits(p.g) && isFiniteBits(p.b) && isFiniteBits(p.a);
 }
 
-bool covers(const glm::vec4 &p) { return p.a > 0.5f; } // false for a NaN alpha
-
 bool inMask(CompareMask mask, bool coveredA, bool coveredB) {
   switch (mask) {
   case CompareMask::All:
@@ -64,46 +62,75 @@ glm::vec4 heatRamp(double t) {
   return glm::vec4(glm::mix(kStops[i], kStops[i + 1], f), 1.0f);
 }
 
-} // namespace
-
-double nearestRankPercentile(std::span<double> values, unsigned percent) {
-  if (values.empty()) return 0;
-  const std::size_t n = values.size();
-  const std::size_t p = std::min(percent, 100u);
-  // ceil(p·n / 100) in integers, so that 99 % of 100 is rank 99 and not 98.99999… rounded up.
-  const std::size_t rank = std::max<std::size_t>(1, (p * n + 99) / 100);
-  const auto nth = values.begin() + std::ptrdiff_t(rank - 1);
-  std::nth_element(values.begin(), nth, values.end());
-  return *nth;
+// Whether any pixel of the 8-neighbourhood of (x, y), the pixel included, is uncovered.
+bool nearUncovered(const std::vector<bool> &covered, int x, int y, int w, int h) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+      if (!covered[std::size_t(yy) * std::size_t(w) + std::size_t(xx)]) return true;
+    }
+  return false;
 }
 
-Result<ImageMetrics> compareImages(const ImageF &a, const ImageF &b, CompareMask mask,
-                                   double peak) {
+} // namespace
+
+PixelSelection selectPixels(const ImageF &a, const ImageF &b, const CompareOptions &o) {
+  const std::size_t n = a.pixels.size();
+  std::vector<bool> coveredA(n), coveredB(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    coveredA[i] = o.covers(a.pixels[i]);
+    coveredB[i] = o.covers(b.pixels[i]);
+  }
+  PixelSelection s;
+  s.compared.assign(n, false);
+  const int w = int(a.width), h = int(a.height);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (coveredA[i] != coveredB[i]) ++s.coverageMismatch;
+    if (!inMask(o.mask, coveredA[i], coveredB[i])) continue;
+    const int x = int(i % a.width), y = int(i / a.width);
+    const bool nearEdge =
+        (o.edges != EdgeMargin::None && nearUncovered(coveredB, x, y, w, h)) ||
+        (o.edges == EdgeMargin::AroundEither && nearUncovered(coveredA, x, y, w, h));
+    if (nearEdge || (o.exclude && (*o.exclude)[i])) {
+      ++s.excluded;
+      continue;
+    }
+    s.compared[i] = true;
+    ++s.count;
+  }
+  return s;
+}
+
+Result<ImageMetrics> compareImages(const ImageF &a, const ImageF &b, const CompareOptions &o) {
   if (a.width != b.width || a.height != b.height)
     return Error{
         fmt::format("images differ in size: {}x{} vs {}x{}", a.width, a.height, b.width, b.height)};
-  if (!(peak > 0) || !std::isfinite(peak))
-    return Error{fmt::format("PSNR peak must be a positive number, got {}", peak)};
+  if (!(o.peak > 0) || !std::isfinite(o.peak))
+    return Error{fmt::format("PSNR peak must be a positive number, got {}", o.peak)};
 
+  const PixelSelection selection = selectPixels(a, b, o);
   ImageMetrics m;
-  std::vector<double> errors; // per finite pixel in the mask, for p99
-  errors.reserve(a.pixels.size());
+  m.compared = selection.count;
+  m.excluded = selection.excluded;
+  m.coverageMismatch = selection.coverageMismatch;
+  std::vector<double> errors; // per finite compared pixel, for p99
+  errors.reserve(selection.count);
   double sumSquares = 0;
   bool haveWorst = false;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    if (!selection.compared[i]) continue;
     const glm::vec4 &pa = a.pixels[i], &pb = b.pixels[i];
-    const bool coveredA = covers(pa), coveredB = covers(pb);
-    if (coveredA != coveredB) ++m.coverageMismatch;
-    if (!inMask(mask, coveredA, coveredB)) continue;
-    ++m.compared;
     if (!isFinitePixel(pa) || !isFinitePixel(pb)) {
       ++m.nonFinite;
+      ++m.aboveTolerance;
       continue;
     }
     const glm::dvec3 d = channelDifferences(pa, pb);
     sumSquares += glm::dot(d, d);
     const double e = pixelError(d);
     errors.push_back(e);
+    if (!(e <= o.tolerance)) ++m.aboveTolerance;
     if (!haveWorst || e > m.maxAbs) {
       haveWorst = true;
       m.maxAbs = e;
@@ -113,7 +140,8 @@ Result<ImageMetrics> compareImages(const ImageF &a, const ImageF &b, CompareMask
   }
   const std::size_t finite = errors.size();
   m.rmse = finite ? std::sqrt(sumSquares / (3.0 * double(finite))) : 0.0;
-  m.psnr = m.rmse > 0 ? 20.0 * std::log10(peak / m.rmse) : std::numeric_limits<double>::infinity();
+  m.psnr =
+      m.rmse > 0 ? 20.0 * std::log10(o.peak / m.rmse) : std::numeric_limits<double>::infinity();
   m.p99 = nearestRankPercentile(errors, 99);
   return m;
 }
@@ -126,7 +154,7 @@ ImageF errorHeatmap(const ImageF &a, const ImageF &b, double maxError) {
     glm::vec4 &out = heat.pixels[i];
     if (!isFinitePixel(pa) || !isFinitePixel(pb)) {
       out = glm::vec4(1, 1, 1, 1);
-    } else if (covers(pa) != covers(pb)) {
+    } else if (alphaCovers(pa) != alphaCovers(pb)) {
       out = glm::vec4(1, 0, 1, 1);
     } else {
       const double e = pixelError(channelDifferences(pa, pb));

@@ -241,9 +241,9 @@ void filterRows(const PngPixels &p, std::size_t rowBytes, std::size_t stride, Pn
 // 8 % less, too slow to be what any zlib level means.
 int libdeflateLevel(int zlibLevel) { return clampLevel(zlibLevel); }
 
-// Measured with benchmarks/png_encode.cpp on 1280x720 frames (renders of the default, shadows,
-// environment and tiling scenes and of a textured glTF cube, and the benchmark's synthetic frame
-// of gradients with ±1 noise), every filter at every level.
+// Measured with benchmarks/perf_png_encode.cpp on 1280x720 frames (renders of the default,
+// shadows, environment and tiling scenes and of a textured glTF cube, and the benchmark's
+// synthetic frame of gradients with ±1 noise), every filter at every level.
 // Levels 0-1 (speed first): no filter. Unfiltered, a flat run is one long distance-3 match, which
 // libdeflate finds fast; a filter turns it into residuals with more, shorter matches and literals.
 // At level 1 no filter took 4.4-6.4 ms on the untextured renders, against 7.1-10.5 ms for the fixed

@@ -481,6 +481,111 @@ void computeFaceColours(ObjectData &obj, const std::vector<gpu::GpuFace> &faces,
   }
 }
 
+// The GPU's sky pass: the ray through each pixel centre, unprojected with invViewProj.
+void drawSky(ImageF &image, const glm::mat4 &invViewProj, const shading::ShadingFrame &frame) {
+  const std::uint32_t width = image.width, height = image.height;
+  for (std::uint32_t py = 0; py < height; ++py)
+    for (std::uint32_t px = 0; px < width; ++px) {
+      const glm::vec2 ndc((px + 0.5f) / float(width) * 2.0f - 1.0f,
+                          (py + 0.5f) / float(height) * 2.0f - 1.0f);
+      const glm::vec4 nearH = invViewProj * glm::vec4(ndc, 0.0f, 1.0f);
+      const glm::vec4 farH = invViewProj * glm::vec4(ndc, 1.0f, 1.0f);
+      const glm::vec3 dir = shading::safeNormalize(
+          glm::vec3(farH) / farH.w - glm::vec3(nearH) / nearH.w, glm::vec3(0.0f, 0.0f, -1.0f));
+      image.at(px, py) = glm::vec4(shading::environmentRadiance(dir, frame), 0.0f);
+    }
+}
+
+// Textures per material, decoded (and mipmapped for trilinear) as the GPU holds them; null for an
+// untextured material.
+std::vector<std::unique_ptr<ReferenceTexture>> referenceTextures(const Scene &scene) {
+  std::vector<std::unique_ptr<ReferenceTexture>> textures(scene.materials.size());
+  for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+    const std::optional<TextureRef> &t = scene.materials[m].texture;
+    if (!t) continue;
+    Result<CpuTexture> cpu =
+        makeCpuTexture(scene.images.at(t->image), t->filter == TextureFilter::Trilinear);
+    if (!cpu) continue; // the loader only accepts images that decode, so this does not happen
+    textures[m] =
+        std::make_unique<ReferenceTexture>(ReferenceTexture{std::move(*cpu), samplerDesc(*t)});
+  }
+  return textures;
+}
+
+// Per object: per-vertex world data and flat colours, then every triangle set up on the screen,
+// concatenated in draw order (objects, then triangles): depth ties go to the first triangle
+// drawn, as with the GPU's LESS test.
+std::vector<ScreenTriangle> shadeAndSetUp(std::vector<ObjectData> &objects, const glm::vec3 &eye,
+                                          const shading::ShadingFrame &frame, const Viewport &vp,
+                                          unsigned threads) {
+  std::vector<std::uint32_t> vertexCounts, triangleCounts;
+  for (const ObjectData &obj : objects) {
+    vertexCounts.push_back(std::uint32_t(obj.mesh.vertices.size()));
+    triangleCounts.push_back(obj.mesh.triangleCount());
+  }
+  const std::vector<WorkItem> vertexItems = chunk(vertexCounts);
+  parallelFor(vertexItems.size(), threads, [&](std::size_t i) {
+    const WorkItem &item = vertexItems[i];
+    computeVertices(objects[item.object], item.begin, item.end, eye, frame);
+  });
+
+  std::vector<std::vector<gpu::GpuFace>> faces(objects.size());
+  for (std::size_t o = 0; o < objects.size(); ++o)
+    if (objects[o].method == ShadingMethod::Flat) faces[o] = computeFaces(objects[o].mesh);
+  const std::vector<WorkItem> triangleItems = chunk(triangleCounts);
+  parallelFor(triangleItems.size(), threads, [&](std::size_t i) {
+    const WorkItem &item = triangleItems[i];
+    if (objects[item.object].method == ShadingMethod::Flat)
+      computeFaceColours(objects[item.object], faces[item.object], item.begin, item.end, eye,
+                         frame);
+  });
+
+  std::vector<std::vector<ScreenTriangle>> setupChunks(triangleItems.size());
+  parallelFor(triangleItems.size(), threads, [&](std::size_t i) {
+    const WorkItem &item = triangleItems[i];
+    for (std::uint32_t t = item.begin; t < item.end; ++t)
+      setupTriangle(objects[item.object], item.object, t, eye, vp, setupChunks[i]);
+  });
+  std::size_t triangleTotal = 0;
+  for (const std::vector<ScreenTriangle> &c : setupChunks) triangleTotal += c.size();
+  std::vector<ScreenTriangle> triangles;
+  triangles.reserve(triangleTotal);
+  for (std::vector<ScreenTriangle> &c : setupChunks) {
+    triangles.insert(triangles.end(), c.begin(), c.end());
+    std::vector<ScreenTriangle>().swap(c);
+  }
+  return triangles;
+}
+
+// Rows are split into bands, several per thread for balance; each band rasterises every triangle
+// that reaches it and then shades its own pixels. Every pixel's result depends only on the
+// triangle list, so the image is the same for any thread count.
+void rasteriseAndShade(ImageF &image, const std::vector<ScreenTriangle> &triangles,
+                       const std::vector<ObjectData> &objects, const glm::vec3 &eye,
+                       const shading::ShadingFrame &frame, unsigned threads) {
+  const std::uint32_t width = image.width, height = image.height;
+  std::vector<float> depth(std::size_t(width) * height, 1.0f);
+  std::vector<std::uint32_t> winner(depth.size(), kNoTriangle);
+  const std::uint32_t bandCount = std::min<std::uint32_t>(height, std::max(1u, threads * 4));
+  parallelFor(bandCount, threads, [&](std::size_t band) {
+    const int y0 = int(std::size_t(height) * band / bandCount);
+    const int y1 = int(std::size_t(height) * (band + 1) / bandCount) - 1;
+    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+      if (triangles[t].maxY < y0 || triangles[t].minY > y1) continue;
+      rasterise(triangles[t], t, y0, y1, int(width), depth, winner);
+    }
+    for (int py = y0; py <= y1; ++py) {
+      for (int px = 0; px < int(width); ++px) {
+        const std::uint32_t t = winner[std::size_t(py) * width + px];
+        if (t == kNoTriangle) continue;
+        const ScreenTriangle &tri = triangles[t];
+        image.at(px, py) =
+            glm::vec4(shadePixel(tri, objects[tri.object], px, py, eye, frame), 1.0f);
+      }
+    }
+  });
+}
+
 } // namespace
 
 ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &options) {
@@ -507,101 +612,17 @@ ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &o
   const auto frame = std::make_unique<shading::ShadingFrame>(
       *gpuFrame, environmentImage ? &*environmentImage : nullptr, shadows.get());
   const glm::vec3 eye = scene.camera.position;
-  if (scene.environment.enabled) {
-    // The GPU's sky pass: the ray through each pixel centre, unprojected with invViewProj.
-    for (std::uint32_t py = 0; py < height; ++py)
-      for (std::uint32_t px = 0; px < width; ++px) {
-        const glm::vec2 ndc((px + 0.5f) / float(width) * 2.0f - 1.0f,
-                            (py + 0.5f) / float(height) * 2.0f - 1.0f);
-        const glm::vec4 nearH = gpuFrame->invViewProj * glm::vec4(ndc, 0.0f, 1.0f);
-        const glm::vec4 farH = gpuFrame->invViewProj * glm::vec4(ndc, 1.0f, 1.0f);
-        const glm::vec3 dir = shading::safeNormalize(
-            glm::vec3(farH) / farH.w - glm::vec3(nearH) / nearH.w, glm::vec3(0.0f, 0.0f, -1.0f));
-        image.at(px, py) = glm::vec4(shading::environmentRadiance(dir, *frame), 0.0f);
-      }
-  }
-  const Viewport vp{int(width), int(height), kGuardBandPixels / float(width),
-                    kGuardBandPixels / float(height)};
+  if (scene.environment.enabled) drawSky(image, gpuFrame->invViewProj, *frame);
 
-  // Per object: matrices, mesh, then per-vertex world data and flat colours.
-  // Textures per material, decoded (and mipmapped for trilinear) as the GPU holds them.
-  std::vector<std::unique_ptr<ReferenceTexture>> textures(scene.materials.size());
-  for (std::size_t m = 0; m < scene.materials.size(); ++m) {
-    const std::optional<TextureRef> &t = scene.materials[m].texture;
-    if (!t) continue;
-    Result<CpuTexture> cpu =
-        makeCpuTexture(scene.images.at(t->image), t->filter == TextureFilter::Trilinear);
-    if (!cpu) continue; // the loader only accepts images that decode, so this does not happen
-    textures[m] =
-        std::make_unique<ReferenceTexture>(ReferenceTexture{std::move(*cpu), samplerDesc(*t)});
-  }
+  const std::vector<std::unique_ptr<ReferenceTexture>> textures = referenceTextures(scene);
   std::vector<ObjectData> objects(scene.objects.size());
   parallelFor(objects.size(), threads, [&](std::size_t o) {
     prepareObject(scene, scene.objects[o], options.shading, textures, objects[o]);
   });
-
-  std::vector<std::uint32_t> vertexCounts, triangleCounts;
-  for (const ObjectData &obj : objects) {
-    vertexCounts.push_back(std::uint32_t(obj.mesh.vertices.size()));
-    triangleCounts.push_back(obj.mesh.triangleCount());
-  }
-  const std::vector<WorkItem> vertexItems = chunk(vertexCounts);
-  parallelFor(vertexItems.size(), threads, [&](std::size_t i) {
-    const WorkItem &item = vertexItems[i];
-    computeVertices(objects[item.object], item.begin, item.end, eye, *frame);
-  });
-
-  std::vector<std::vector<gpu::GpuFace>> faces(objects.size());
-  for (std::size_t o = 0; o < objects.size(); ++o)
-    if (objects[o].method == ShadingMethod::Flat) faces[o] = computeFaces(objects[o].mesh);
-  const std::vector<WorkItem> triangleItems = chunk(triangleCounts);
-  parallelFor(triangleItems.size(), threads, [&](std::size_t i) {
-    const WorkItem &item = triangleItems[i];
-    if (objects[item.object].method == ShadingMethod::Flat)
-      computeFaceColours(objects[item.object], faces[item.object], item.begin, item.end, eye,
-                         *frame);
-  });
-
-  // Triangle setup per chunk, concatenated in draw order (objects, then triangles): depth ties go
-  // to the first triangle drawn, as with the GPU's LESS test.
-  std::vector<std::vector<ScreenTriangle>> setupChunks(triangleItems.size());
-  parallelFor(triangleItems.size(), threads, [&](std::size_t i) {
-    const WorkItem &item = triangleItems[i];
-    for (std::uint32_t t = item.begin; t < item.end; ++t)
-      setupTriangle(objects[item.object], item.object, t, eye, vp, setupChunks[i]);
-  });
-  std::size_t triangleTotal = 0;
-  for (const std::vector<ScreenTriangle> &c : setupChunks) triangleTotal += c.size();
-  std::vector<ScreenTriangle> triangles;
-  triangles.reserve(triangleTotal);
-  for (std::vector<ScreenTriangle> &c : setupChunks) {
-    triangles.insert(triangles.end(), c.begin(), c.end());
-    std::vector<ScreenTriangle>().swap(c);
-  }
-
-  // Rows are split into bands, several per thread for balance; each band rasterises every
-  // triangle that reaches it and then shades its own pixels. Every pixel's result depends only
-  // on the triangle list, so the image is the same for any thread count.
-  std::vector<float> depth(std::size_t(width) * height, 1.0f);
-  std::vector<std::uint32_t> winner(depth.size(), kNoTriangle);
-  const std::uint32_t bandCount = std::min<std::uint32_t>(height, std::max(1u, threads * 4));
-  parallelFor(bandCount, threads, [&](std::size_t band) {
-    const int y0 = int(std::size_t(height) * band / bandCount);
-    const int y1 = int(std::size_t(height) * (band + 1) / bandCount) - 1;
-    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
-      if (triangles[t].maxY < y0 || triangles[t].minY > y1) continue;
-      rasterise(triangles[t], t, y0, y1, int(width), depth, winner);
-    }
-    for (int py = y0; py <= y1; ++py) {
-      for (int px = 0; px < int(width); ++px) {
-        const std::uint32_t t = winner[std::size_t(py) * width + px];
-        if (t == kNoTriangle) continue;
-        const ScreenTriangle &tri = triangles[t];
-        image.at(px, py) =
-            glm::vec4(shadePixel(tri, objects[tri.object], px, py, eye, *frame), 1.0f);
-      }
-    }
-  });
+  const Viewport vp{int(width), int(height), kGuardBandPixels / float(width),
+                    kGuardBandPixels / float(height)};
+  const std::vector<ScreenTriangle> triangles = shadeAndSetUp(objects, eye, *frame, vp, threads);
+  rasteriseAndShade(image, triangles, objects, eye, *frame, threads);
   return image;
 }
 

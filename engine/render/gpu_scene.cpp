@@ -103,52 +103,66 @@ void uploadShadowMaps(const Renderer &r, const Scene &scene, GpuScene &s) {
                        r.samplers.shadowCompare);
 }
 
-} // namespace
-
-GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Mesh> *meshes) {
-  const GpuContext &c = *r.context;
-  GpuScene s;
+// Every object's mesh appended into one vertex, index and face array, and its GpuObject.
+struct SceneGeometry {
   std::vector<Vertex> vertices;
   std::vector<std::uint32_t> indices;
   std::vector<gpu::GpuFace> faces;
   std::vector<gpu::GpuObject> objects;
-  std::vector<VkDescriptorSet> materialSets, flatSets;
-  uploadTextures(r, scene, s, materialSets, flatSets);
+};
+
+// The object's transforms, where its geometry starts in the scene's arrays, and how its
+// material's texture is addressed (kTextureNone/Mesh/Proxy, and the proxy); the texture mode and
+// proxy are also returned for the draw.
+gpu::GpuObject packObject(const Object &obj, const Material &material, const Mesh &mesh,
+                          const SceneGeometry &g, std::uint32_t &texture, std::uint32_t &proxy) {
+  const glm::mat4 model = objectMatrix(obj);
+  gpu::GpuObject o{};
+  o.model = model;
+  o.normalMatrix = glm::mat4(normalMatrix(model));
+  o.offsets = glm::uvec4(std::uint32_t(g.faces.size()), mesh.triangleCount(),
+                         std::uint32_t(g.indices.size()), std::uint32_t(g.vertices.size()));
+  o.uvRow0 = glm::vec4(1, 0, 0, 0);
+  o.uvRow1 = glm::vec4(0, 1, 0, 0);
+  o.proxyFromObject = glm::mat4(1.0f);
+  texture = gpu::kTextureNone;
+  proxy = 0;
+  if (material.texture) {
+    const std::array<glm::vec4, 2> rows = packUvTransform(*material.texture);
+    o.uvRow0 = rows[0];
+    o.uvRow1 = rows[1];
+    texture = gpu::kTextureMesh;
+    const std::optional<Mapping> &mapping = material.texture->mapping;
+    if (mapping && mapping->perFragment) {
+      texture = gpu::kTextureProxy;
+      proxy = std::uint32_t(mapping->proxy);
+      o.proxyFromObject = proxyFromObject(*mapping);
+    }
+  }
+  return o;
+}
+
+// Builds (or takes) every object's mesh, appends it to the scene's geometry and adds its draw to
+// s.draws, with its material's texture sets.
+SceneGeometry packGeometry(const Scene &scene, const std::vector<Mesh> *meshes,
+                           const std::vector<VkDescriptorSet> &materialSets,
+                           const std::vector<VkDescriptorSet> &flatSets, GpuScene &s) {
+  SceneGeometry g;
   for (std::uint32_t i = 0; i < scene.objects.size(); ++i) {
     const Object &obj = scene.objects[i];
     const Mesh mesh = meshes ? meshes->at(i) : objectMesh(scene, obj);
     const std::vector<gpu::GpuFace> meshFaces = computeFaces(mesh);
     const glm::mat4 model = objectMatrix(obj);
     const Material &material = scene.materials.at(obj.material);
-    gpu::GpuObject g{};
-    g.model = model;
-    g.normalMatrix = glm::mat4(normalMatrix(model));
-    g.offsets = glm::uvec4(std::uint32_t(faces.size()), mesh.triangleCount(),
-                           std::uint32_t(indices.size()), std::uint32_t(vertices.size()));
-    g.uvRow0 = glm::vec4(1, 0, 0, 0);
-    g.uvRow1 = glm::vec4(0, 1, 0, 0);
-    g.proxyFromObject = glm::mat4(1.0f);
     std::uint32_t texture = gpu::kTextureNone, proxy = 0;
-    if (material.texture) {
-      const std::array<glm::vec4, 2> rows = packUvTransform(*material.texture);
-      g.uvRow0 = rows[0];
-      g.uvRow1 = rows[1];
-      texture = gpu::kTextureMesh;
-      const std::optional<Mapping> &mapping = material.texture->mapping;
-      if (mapping && mapping->perFragment) {
-        texture = gpu::kTextureProxy;
-        proxy = std::uint32_t(mapping->proxy);
-        g.proxyFromObject = proxyFromObject(*mapping);
-      }
-    }
-    objects.push_back(g);
+    g.objects.push_back(packObject(obj, material, mesh, g, texture, proxy));
     s.draws.push_back({.objectIndex = i,
                        .method = obj.shading.value_or(scene.output.shading),
-                       .material = packMaterial(scene.materials.at(obj.material)),
-                       .specular = scene.materials.at(obj.material).specularModel,
-                       .firstIndex = std::uint32_t(indices.size()),
+                       .material = packMaterial(material),
+                       .specular = material.specularModel,
+                       .firstIndex = std::uint32_t(g.indices.size()),
                        .indexCount = std::uint32_t(mesh.indices.size()),
-                       .vertexOffset = std::int32_t(vertices.size()),
+                       .vertexOffset = std::int32_t(g.vertices.size()),
                        .faceCount = mesh.triangleCount(),
                        .flipWinding = flipsWinding(model),
                        .texture = texture,
@@ -157,25 +171,31 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
                        .flatTextureSet = flatSets[obj.material]});
     s.triangleCount += mesh.triangleCount();
     growBounds(s.bounds, mesh, model);
-    vertices.insert(vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
-    indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
-    faces.insert(faces.end(), meshFaces.begin(), meshFaces.end());
+    g.vertices.insert(g.vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    g.indices.insert(g.indices.end(), mesh.indices.begin(), mesh.indices.end());
+    g.faces.insert(g.faces.end(), meshFaces.begin(), meshFaces.end());
   }
+  return g;
+}
+
+// The geometry in device-local buffers; the flat pass's face colours; the host-visible frame
+// block and the texel view of its light array.
+void createSceneBuffers(const GpuContext &c, const SceneGeometry &g, GpuScene &s) {
   auto deviceBuffer = [&](Buffer &b, const void *data, std::size_t bytes,
                           VkBufferUsageFlags usage) {
     b = createBuffer(c, atLeast16(bytes), usage, MemoryUse::DeviceLocal);
     uploadBuffer(c, b, data, bytes);
   };
   // Flat shading reads vertices and indices as storage buffers too (shaders/flat.vert).
-  deviceBuffer(s.vertices, vertices.data(), vertices.size() * sizeof(Vertex),
+  deviceBuffer(s.vertices, g.vertices.data(), g.vertices.size() * sizeof(Vertex),
                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  deviceBuffer(s.indices, indices.data(), indices.size() * 4,
+  deviceBuffer(s.indices, g.indices.data(), g.indices.size() * 4,
                VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  deviceBuffer(s.faces, faces.data(), faces.size() * sizeof(gpu::GpuFace),
+  deviceBuffer(s.faces, g.faces.data(), g.faces.size() * sizeof(gpu::GpuFace),
                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  deviceBuffer(s.objects, objects.data(), objects.size() * sizeof(gpu::GpuObject),
+  deviceBuffer(s.objects, g.objects.data(), g.objects.size() * sizeof(gpu::GpuObject),
                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  s.faceColors = createBuffer(c, atLeast16(faces.size() * sizeof(glm::vec4)),
+  s.faceColors = createBuffer(c, atLeast16(g.faces.size() * sizeof(glm::vec4)),
                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
   s.frame =
       createBuffer(c, sizeof(gpu::GpuFrame),
@@ -185,7 +205,11 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
   // (frame.glsl lightAt). The array starts 256 bytes in, Vulkan's largest texel-view alignment.
   s.lightTexels = createTexelView(c, s.frame, VK_FORMAT_R32G32B32A32_SFLOAT,
                                   offsetof(gpu::GpuFrame, lights), sizeof(gpu::GpuFrame::lights));
+}
 
+// Set 0 with the scene's buffers (the environment and shadow bindings follow).
+void writeSceneDescriptors(const Renderer &r, GpuScene &s) {
+  const GpuContext &c = *r.context;
   s.descriptorPool = createDescriptorPool(c, descriptorBindings(), 1);
   s.descriptorSet = allocateDescriptorSet(c, s.descriptorPool, r.setLayout);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
@@ -201,8 +225,12 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
                         VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, s.vertices);
   writeBufferDescriptor(c, s.descriptorSet, gpu::kBindingIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                         s.indices);
-  // The environment image: base level, bilinear, repeating round the horizon and clamped at the
-  // poles (environment.h); the white texture where the scene has none.
+}
+
+// The environment image: base level, bilinear, repeating round the horizon and clamped at the
+// poles (environment.h); the white texture where the scene has none.
+void bindEnvironment(const Renderer &r, const Scene &scene, GpuScene &s) {
+  const GpuContext &c = *r.context;
   VkImageView environmentView = s.textures[0].view;
   VkSampler environmentSampler = r.samplers.get(StockSampler::NearestClamp);
   if (scene.environment.enabled && scene.environment.type == EnvironmentType::Image) {
@@ -221,6 +249,18 @@ GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Me
   }
   writeImageDescriptor(c, s.descriptorSet, gpu::kBindingEnvironment, environmentView,
                        environmentSampler);
+}
+
+} // namespace
+
+GpuScene uploadScene(const Renderer &r, const Scene &scene, const std::vector<Mesh> *meshes) {
+  GpuScene s;
+  std::vector<VkDescriptorSet> materialSets, flatSets;
+  uploadTextures(r, scene, s, materialSets, flatSets);
+  const SceneGeometry geometry = packGeometry(scene, meshes, materialSets, flatSets, s);
+  createSceneBuffers(*r.context, geometry, s);
+  writeSceneDescriptors(r, s);
+  bindEnvironment(r, scene, s);
   uploadShadowMaps(r, scene, s);
   return s;
 }

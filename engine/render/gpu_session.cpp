@@ -10,6 +10,10 @@ Result<void> startSession(GpuSession &s, const ContextOptions &options) {
   Result<GpuContext> context = createContext(options);
   if (!context) return context.error();
   s.context = std::move(*context);
+  return startRenderer(s);
+}
+
+Result<void> startRenderer(GpuSession &s) {
   Result<Renderer> renderer = createRenderer(s.context);
   if (!renderer) return renderer.error();
   s.renderer = std::move(*renderer);
@@ -30,12 +34,15 @@ void useTarget(GpuSession &s, VkExtent2D extent, ColorFormat format, std::uint32
   t = createOffscreenTarget(s.context, extent, format, samples);
 }
 
+void endRenderer(GpuSession &s) {
+  if (!s.renderer.context) return;
+  destroyOffscreenTarget(s.context, s.target);
+  destroyGpuScene(s.renderer, s.scene);
+  destroyRenderer(s.renderer); // saves the pipeline cache, leaves an empty Renderer
+}
+
 void endSession(GpuSession &s) {
-  if (s.renderer.context) {
-    destroyOffscreenTarget(s.context, s.target);
-    destroyGpuScene(s.renderer, s.scene);
-    destroyRenderer(s.renderer);
-  }
+  endRenderer(s);
   destroyContext(s.context);
 }
 

@@ -33,6 +33,9 @@ struct GpuSession {
 // beyond what endSession frees.
 Result<void> startSession(GpuSession &s, const ContextOptions &options);
 
+// Whether startSession has succeeded (and endSession not run since).
+inline bool sessionStarted(const GpuSession &s) { return s.renderer.context != nullptr; }
+
 // Uploads `scene` (meshes[i] for objects[i] when given, as uploadScene), replacing the scene
 // uploaded before; the device is idle afterwards.
 void useScene(GpuSession &s, const Scene &scene, const std::vector<Mesh> *meshes = nullptr);
@@ -40,6 +43,13 @@ void useScene(GpuSession &s, const Scene &scene, const std::vector<Mesh> *meshes
 // Makes `target` an offscreen target of this extent, format and sample count, keeping the one
 // there when it already is (every frame has completed: renderFrame waits).
 void useTarget(GpuSession &s, VkExtent2D extent, ColorFormat format, std::uint32_t samples = 1);
+
+// A new renderer on the same context, for what a second run finds in the caches (the bench's
+// pipeline-creation rows, the pipeline-cache test): endRenderer tears down the target, the scene
+// and the renderer, which saves its pipeline cache; startRenderer creates the renderer again,
+// reading SHADELAB_PIPELINE_CACHE as it is then.
+void endRenderer(GpuSession &s);
+Result<void> startRenderer(GpuSession &s);
 
 // Target, scene, renderer, context, in that order, after the device is idle; safe to call twice.
 // The validation count (context.validation) stays readable afterwards: the layer reports leaked

@@ -126,29 +126,13 @@ void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkComman
                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
 }
 
-} // namespace
-
-FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenTarget &target,
-                        const FrameOptions &o) {
-  const GpuContext &c = *r.context;
-  const auto t0 = std::chrono::steady_clock::now();
-  const LightCounts lights = countLights(scene);
-  VkCommandBuffer cmd = beginFrame(c, r.frame);
-  // The previous frame has completed (beginFrame waited), so the uniform block is free to rewrite.
-  updateFrame(s, scene, float(target.extent.width) / float(target.extent.height));
-  beginTimestamp(cmd, r.timestamps, 0);
-  // The shadow pass is inside the statistics query, so they count its invocations too: lavapipe
-  // (Mesa 22.3) crashes drawing before the frame's statistics query has begun.
-  beginStatistics(cmd, r.statistics);
-  recordShadowPass(r, s, cmd);
-  recordFlatPass(r, s, scene, cmd, lights, o);
-
-  const bool msaa = target.samples > VK_SAMPLE_COUNT_1_BIT;
+// The target's images ready to be drawn into; their old contents are not kept.
+void prepareTarget(VkCommandBuffer cmd, const OffscreenTarget &target) {
   transitionImage(cmd, target.color, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  if (msaa)
+  if (target.samples > VK_SAMPLE_COUNT_1_BIT)
     transitionImage(
         cmd, target.msaaColor, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
@@ -159,7 +143,14 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-  const glm::vec3 bg = scene.output.background;
+}
+
+// Begins rendering into the target, colour cleared to the background with alpha 0 (coverage) and
+// depth to the far plane, with the viewport and scissor covering it.
+void beginMainRendering(VkCommandBuffer cmd, const OffscreenTarget &target,
+                        const glm::vec3 &background) {
+  const bool msaa = target.samples > VK_SAMPLE_COUNT_1_BIT;
+  const glm::vec3 bg = background;
   const VkRenderingAttachmentInfo colorAttachment{
       .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
       // With MSAA: draw into the multisampled image, average its samples into `color`.
@@ -190,6 +181,12 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
   const VkRect2D scissor{{0, 0}, target.extent};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+// Every object with its pipeline variant, binding pipelines and texture sets only when they change.
+void recordObjectDraws(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
+                       const LightCounts &lights, const FrameOptions &o,
+                       const OffscreenTarget &target) {
   if (!s.draws.empty()) {
     const VkDeviceSize zero = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &s.vertices.buffer, &zero);
@@ -216,21 +213,51 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
     else
       vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
   }
-  if (scene.environment.enabled) {
-    // After the objects: the sky is shaded only where the depth is still the cleared far plane.
-    const PipelineVariantKey sky{.kind = PipelineKind::Sky,
-                                 .lights = {},
-                                 .specular = SpecularModel::Phong,
-                                 .colorFormat = target.color.format,
-                                 .samples = std::uint32_t(target.samples)};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, graphicsPipeline(r, sky));
-    if (s.draws.empty())
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
-                              &s.descriptorSet, 0, nullptr);
-    vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-  }
+}
+
+// After the objects: the sky is shaded only where the depth is still the cleared far plane.
+void recordSky(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const OffscreenTarget &target) {
+  const PipelineVariantKey sky{.kind = PipelineKind::Sky,
+                               .lights = {},
+                               .specular = SpecularModel::Phong,
+                               .colorFormat = target.color.format,
+                               .samples = std::uint32_t(target.samples)};
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, graphicsPipeline(r, sky));
+  if (s.draws.empty())
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
+                            &s.descriptorSet, 0, nullptr);
+  vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+}
+
+// The main pass: every object, then the sky where nothing was drawn, into the target.
+void recordMainPass(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
+                    const LightCounts &lights, const FrameOptions &o,
+                    const OffscreenTarget &target) {
+  prepareTarget(cmd, target);
+  beginMainRendering(cmd, target, scene.output.background);
+  recordObjectDraws(r, s, scene, cmd, lights, o, target);
+  if (scene.environment.enabled) recordSky(r, s, cmd, target);
   vkCmdEndRendering(cmd);
+}
+
+} // namespace
+
+FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenTarget &target,
+                        const FrameOptions &o) {
+  const GpuContext &c = *r.context;
+  const auto t0 = std::chrono::steady_clock::now();
+  const LightCounts lights = countLights(scene);
+  VkCommandBuffer cmd = beginFrame(c, r.frame);
+  // The previous frame has completed (beginFrame waited), so the uniform block is free to rewrite.
+  updateFrame(s, scene, float(target.extent.width) / float(target.extent.height));
+  beginTimestamp(cmd, r.timestamps, 0);
+  // The shadow pass is inside the statistics query, so they count its invocations too: lavapipe
+  // (Mesa 22.3) crashes drawing before the frame's statistics query has begun.
+  beginStatistics(cmd, r.statistics);
+  recordShadowPass(r, s, cmd);
+  recordFlatPass(r, s, scene, cmd, lights, o);
+  recordMainPass(r, s, scene, cmd, lights, o, target);
   endStatistics(cmd, r.statistics);
   if (o.readback) recordReadback(cmd, target);
   endTimestamp(cmd, r.timestamps, 0);

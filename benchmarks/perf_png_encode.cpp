@@ -1,4 +1,5 @@
-// png_encode: what an 8-bit PNG frame costs to encode, the old way and the new.
+// perf_png_encode (a performance program): what an 8-bit PNG frame costs to encode, the old way
+// and the new.
 //   - OpenImageIO (libpng + zlib) exactly as image_io.cpp called it before engine/image/
 //     png_encoder.h: png:compressionLevel, and png:filter = PNG_FILTER_NONE at levels 0-1;
 //     written to a file (OpenImageIO has no in-memory PNG path here), so it includes the write;
@@ -7,7 +8,7 @@
 //   - every row filter at levels 1, 6 and 9 (encodePng in memory), for choosing pngFilterForLevel.
 // Prints the best of N runs in ms (single-threaded) and the bytes; asserts nothing (machines are
 // shared and noisy).
-//   png_encode [--image FILE] [--repeat N] [--dir DIR]
+//   perf_png_encode [--image FILE] [--repeat N] [--dir DIR]
 // FILE is any image OpenImageIO reads: 8-bit files are taken as they are, float ones (.exr) are
 // sRGB-encoded as `shadelab render` would write them. Without one, a synthetic 1280x720 frame
 // (smooth gradients, flat areas and a little noise, like a render) is used.
@@ -18,12 +19,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
 #include <time.h>
 
+#include "benchmarks/perf_cli.h"
 #include "image/image_io.h"
 #include "image/png_encoder.h"
 
@@ -40,11 +43,11 @@ struct Frame {
 struct Options {
   fs::path image;
   int repeat = 15;
-  fs::path dir = fs::temp_directory_path() / "shadelab_png_encode";
+  fs::path dir; // --dir
 };
 
 [[noreturn]] void fail(const std::string &message) {
-  std::fprintf(stderr, "png_encode: %s\n", message.c_str());
+  std::fprintf(stderr, "perf_png_encode: %s\n", message.c_str());
   std::exit(1);
 }
 
@@ -155,22 +158,25 @@ void printRow(const char *path, int level, const std::string &filter, const Samp
               s.bestCpuMs, s.bytes, 100.0 * double(s.bytes) / double(rawBytes));
 }
 
+void defineOptions(CLI::App &app, Options &o) {
+  app.add_option("--image", o.image,
+                 "the frame: any image OpenImageIO reads (default: a synthetic 1280x720 frame)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--repeat", o.repeat, "runs per measurement; the best is printed")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  sl::perf::addScratchFolderOption(app, o.dir, "shadelab_perf_png_encode", "the files written");
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
+  CLI::App app{"what an 8-bit PNG frame costs to encode: OpenImageIO against the libdeflate "
+               "encoder, per level and row filter (a performance program)",
+               "perf_png_encode"};
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool hasValue = i + 1 < argc;
-    if (a == "--image" && hasValue)
-      o.image = argv[++i];
-    else if (a == "--repeat" && hasValue)
-      o.repeat = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--dir" && hasValue)
-      o.dir = argv[++i];
-    else
-      fail("usage: png_encode [--image FILE] [--repeat N] [--dir DIR]");
-  }
+  defineOptions(app, o);
+  if (std::optional<int> exit = sl::perf::parseCommandLine(app, argc, argv)) return *exit;
   const Frame f = o.image.empty() ? syntheticFrame() : readFrame(o.image);
   fs::create_directories(o.dir);
   const std::size_t raw = f.rgb.size();

@@ -1,5 +1,6 @@
-// batch_throughput: what `shadelab batch` sustains on a turntable of the default scene to PNG
-// (default: 120 frames at 1280×720), run as a user would run it, through the executable:
+// perf_batch_throughput (a performance program): what `shadelab batch` sustains on a turntable of
+// the default scene to PNG (default: 120 frames at 1280×720), run as a user would run it, through
+// the executable:
 //   - frames per second with encoding overlapped (--jobs K encoder threads) and serial (--jobs 0),
 //     each as a ratio to `render --frames`'s pure render rate (the median CPU time of a frame:
 //     record, submit, wait; no encoding);
@@ -7,11 +8,12 @@
 //     batch and over one ten times longer, which must be about the same (flat);
 //   - the time to the first frame written (device, pipelines, first render and encode).
 // Prints numbers, asserts nothing (machines are shared and noisy).
-//   batch_throughput [--frames N] [--long N] [--size WxH] [--jobs K] [--dir DIR] [--keep]
+//   perf_batch_throughput [--frames N] [--long N] [--size WxH] [--jobs K] [--dir DIR] [--keep]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -21,6 +23,8 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "benchmarks/perf_cli.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -28,9 +32,9 @@ namespace {
 struct Options {
   int frames = 120;
   int longFrames = 1200;
-  std::string size = "1280x720";
+  sl::perf::CountPair size{1280, 720};
   unsigned jobs = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-  fs::path dir = fs::temp_directory_path() / "shadelab_batch_throughput";
+  fs::path dir; // --dir
   bool keep = false;
 };
 
@@ -42,10 +46,14 @@ std::string run(const std::string &command, bool mayFail = false) {
   while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe.get())) out.append(buf, n);
   const int status = pclose(pipe.release());
   if (!mayFail && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-    std::fprintf(stderr, "batch_throughput: failed: %s\n%s", command.c_str(), out.c_str());
+    std::fprintf(stderr, "perf_batch_throughput: failed: %s\n%s", command.c_str(), out.c_str());
     std::exit(1);
   }
   return out;
+}
+
+std::string sizeText(const Options &o) {
+  return std::to_string(o.size.first) + "x" + std::to_string(o.size.second);
 }
 
 struct BatchRun {
@@ -57,12 +65,10 @@ BatchRun batch(const Options &o, int frames, unsigned jobs, const std::string &t
   const fs::path dir = o.dir / tag;
   fs::remove_all(dir);
   fs::create_directories(dir);
-  unsigned w = 0, h = 0;
-  std::sscanf(o.size.c_str(), "%ux%u", &w, &h);
   const nlohmann::json jobFile = {
       {"jobs",
        {{{"scene", std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/default.json"},
-         {"size", {w, h}},
+         {"size", {o.size.first, o.size.second}},
          {"output", "out/tt_{frame:05}.png"},
          {"turntable", {{"frames", frames}}}}}}};
   std::ofstream(dir / "jobs.json") << jobFile.dump(2);
@@ -79,12 +85,12 @@ BatchRun batch(const Options &o, int frames, unsigned jobs, const std::string &t
 double renderRate(const Options &o) {
   fs::create_directories(o.dir);
   const std::string out = run(SHADELAB_EXE " render " + std::string(SHADELAB_SOURCE_DIR) +
-                              "/data/scenes/default.json --size " + o.size + " --frames " +
+                              "/data/scenes/default.json --size " + sizeText(o) + " --frames " +
                               std::to_string(o.frames) + " -o " + (o.dir / "render.png").string());
   const char *at = std::strstr(out.c_str(), "cpu median ");
   double ms = 0;
   if (!at || std::sscanf(at, "cpu median %lf ms", &ms) != 1 || ms <= 0) {
-    std::fprintf(stderr, "batch_throughput: cannot read `render --frames` output:\n%s",
+    std::fprintf(stderr, "perf_batch_throughput: cannot read `render --frames` output:\n%s",
                  out.c_str());
     std::exit(1);
   }
@@ -98,39 +104,34 @@ void print(const char *what, const BatchRun &r, double renderFps) {
               r.firstFrameSeconds, r.peakMiB);
 }
 
+void defineOptions(CLI::App &app, Options &o) {
+  app.add_option("--frames", o.frames, "turntable frames of the short batches")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--long", o.longFrames, "frames of the long batch for peak memory (0: none)")
+      ->check(CLI::Range(0, 10000000))
+      ->capture_default_str();
+  // The upper limit is shadelab's to check (its error ends the run).
+  sl::perf::addCountPairOption(app, "--size", o.size, "frame size", "WIDTHxHEIGHT", {1, 1},
+                               {~0u, ~0u});
+  app.add_option("--jobs", o.jobs, "encoder threads of the overlapped batches")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  sl::perf::addScratchFolderOption(app, o.dir, "shadelab_perf_batch_throughput",
+                                   "the job files and images (unless --keep)");
+  app.add_flag("--keep", o.keep, "keep the images and the scratch folder");
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
+  CLI::App app{"what `shadelab batch` sustains against `render --frames` (a performance program)",
+               "perf_batch_throughput"};
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&] {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "batch_throughput: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return std::string(argv[++i]);
-    };
-    if (a == "--frames")
-      o.frames = std::stoi(next());
-    else if (a == "--long")
-      o.longFrames = std::stoi(next());
-    else if (a == "--size")
-      o.size = next();
-    else if (a == "--jobs")
-      o.jobs = unsigned(std::stoul(next()));
-    else if (a == "--dir")
-      o.dir = next();
-    else if (a == "--keep")
-      o.keep = true;
-    else {
-      std::fprintf(stderr, "usage: batch_throughput [--frames N] [--long N] [--size WxH] "
-                           "[--jobs K] [--dir DIR] [--keep]\n");
-      return 2;
-    }
-  }
+  defineOptions(app, o);
+  if (std::optional<int> exit = sl::perf::parseCommandLine(app, argc, argv)) return *exit;
   std::printf("%s of the default scene at %s to PNG; %u CPU threads; encoder threads %u\n",
-              (std::to_string(o.frames) + "-frame turntable").c_str(), o.size.c_str(),
+              (std::to_string(o.frames) + "-frame turntable").c_str(), sizeText(o).c_str(),
               std::thread::hardware_concurrency(), o.jobs);
   const double renderFps = renderRate(o);
   std::printf("%-34s %7.2f fps (median CPU time per frame, no encoding)\n", "render --frames",

@@ -1,0 +1,81 @@
+#include "apps/shadelab/commands.h"
+
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "io/scene_loader.h"
+
+namespace sl::app {
+
+void addDeviceOptions(CLI::App &cmd, DeviceOptions &o) {
+  cmd.add_option("--device", o.device,
+                 "Vulkan device: index or part of the name (see `shadelab info`); default: "
+                 "$SHADELAB_DEVICE, else discrete > integrated > CPU");
+  cmd.add_flag("--validation", o.validation,
+               "enable VK_LAYER_KHRONOS_validation (also SHADELAB_VALIDATION=1)");
+}
+
+ContextOptions contextOptions(const DeviceOptions &o) {
+  return {.validation = o.validation, .device = o.device};
+}
+
+void addSceneArgument(CLI::App &cmd, std::string &scene, const std::string &help) {
+  cmd.add_option("scene", scene, help)->required();
+}
+
+void addOutputOption(CLI::App &cmd, std::string &output, const std::string &help) {
+  cmd.add_option("-o,--output", output, help)->required();
+}
+
+void addOutputSizeOption(CLI::App &cmd, std::string &size) {
+  cmd.add_option("--size", size, "override the output size, WIDTHxHEIGHT");
+}
+
+void addLinearFlag(CLI::App &cmd, bool &linear) {
+  cmd.add_flag("--linear", linear,
+               "8-bit outputs hold the clamped linear values, not sRGB-encoded");
+}
+
+void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &help) {
+  cmd.add_option("--shading", shading, help);
+}
+
+void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help) {
+  cmd.add_option("--samples", samples, help)->check(CLI::Range(1, 64));
+}
+
+Result<void> applySize(const std::string &text, Output &output) {
+  if (text.empty()) return {};
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
+  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
+    return Error{
+        fmt::format("--size: {}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
+  output.width = w;
+  output.height = h;
+  return {};
+}
+
+Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name) {
+  if (name.empty()) return std::optional<ShadingMethod>();
+  const std::optional<ShadingMethod> method = parseShadingMethod(name);
+  if (!method)
+    return Error{fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", name)};
+  return method;
+}
+
+int fail(const std::string &message) {
+  std::fprintf(stderr, "shadelab: error: %s\n", message.c_str());
+  return 1;
+}
+
+int unlessValidationFailed(std::uint32_t validationMessages, int status) {
+  if (validationMessages > 0)
+    return fail(fmt::format("{} Vulkan validation messages (see above)", validationMessages));
+  return status;
+}
+
+} // namespace sl::app

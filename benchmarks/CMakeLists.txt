@@ -12,8 +12,8 @@ target_include_directories(perf_pipeline_cost PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(perf_batch_throughput perf_batch_throughput.cpp)
 target_link_libraries(perf_batch_throughput PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
 target_include_directories(perf_batch_throughput PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(perf_batch_throughput PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>"
-                                                         SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(perf_batch_throughput PRIVATE
+  SHADELAB_EXE="$<TARGET_FILE:shadelab>" SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(perf_batch_throughput shadelab)
 
 # PNG encoding of one frame: OpenImageIO (libpng + zlib) as image_io.cpp used it, against our

@@ -40,8 +40,7 @@ Command defineCommand(CLI::App &cmd, void (*define)(CLI::App &, Options &),
   return [options, run] { return run(*options); };
 }
 
-// ---- options more than one command takes
-// ---------------------------------------------------------
+// ---- options more than one command takes ------------------------------------------------------
 
 // Options every GPU subcommand takes.
 struct DeviceOptions {
@@ -67,8 +66,7 @@ Result<void> applySize(const std::string &text, Output &output);
 // --shading NAME: the method, or none for an empty name.
 Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name);
 
-// ---- messages and exit status
-// --------------------------------------------------------------------
+// ---- messages and exit status -----------------------------------------------------------------
 
 // Prints "shadelab: error: MESSAGE" and returns the failure exit status.
 int fail(const std::string &message);

@@ -439,13 +439,13 @@ TEST(Faces, CentroidAndWindingOrientedUnitNormal) {
       expectNear(glm::vec3(faces[t].center), (a + b + c) / 3.0f, 1e-6f, "centroid");
       expectNear(n, glm::normalize(glm::cross(b - a, c - a)), 1e-5f, "normal");
       expectUnit(n, "face " + std::to_string(t));
-      // The w components carry the mean UV (flat shading samples the texture there).
+      // The mean UV (flat shading samples the texture there).
       const glm::vec2 uv =
           (mesh.vertices[mesh.indices[3 * t]].uv + mesh.vertices[mesh.indices[3 * t + 1]].uv +
            mesh.vertices[mesh.indices[3 * t + 2]].uv) /
           3.0f;
-      EXPECT_NEAR(faces[t].center.w, uv.x, 1e-6f);
-      EXPECT_NEAR(faces[t].normal.w, uv.y, 1e-6f);
+      EXPECT_NEAR(gpu::faceCentroidUv(faces[t]).x, uv.x, 1e-6f);
+      EXPECT_NEAR(gpu::faceCentroidUv(faces[t]).y, uv.y, 1e-6f);
     }
   }
 }

@@ -120,8 +120,8 @@ gpu::GpuObject packObject(const Object &obj, const Material &material, const Mes
   gpu::GpuObject o{};
   o.model = model;
   o.normalMatrix = glm::mat4(normalMatrix(model));
-  o.offsets = glm::uvec4(std::uint32_t(g.faces.size()), mesh.triangleCount(),
-                         std::uint32_t(g.indices.size()), std::uint32_t(g.vertices.size()));
+  o = gpu::withObjectRanges(o, std::uint32_t(g.faces.size()), mesh.triangleCount(),
+                            std::uint32_t(g.indices.size()), std::uint32_t(g.vertices.size()));
   o.uvRow0 = glm::vec4(1, 0, 0, 0);
   o.uvRow1 = glm::vec4(0, 1, 0, 0);
   o.proxyFromObject = glm::mat4(1.0f);

@@ -19,7 +19,7 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
                               const Scene &scene, const GpuScene &s, const FrameOptions &o,
                               VkFormat format, std::uint32_t samples) {
   const bool environment =
-      scene.environment.enabled && (d.material.effects.x > 0.0f || d.material.effects.y > 0.0f);
+      scene.environment.enabled && gpu::materialHasEffects(d.material);
   return {.kind = kind,
           .lights = lights,
           .specular = d.specular,
@@ -35,7 +35,7 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
                                                          : s.shadowLayout.lightMask,
           .shininess = kind == PipelineKind::Constant || o.shininessAtRunTime
                            ? gpu::kShininessAtRunTime
-                           : shading::compiledShininess(d.material.ambient.w)};
+                           : shading::compiledShininess(gpu::materialShininess(d.material))};
 }
 
 // Every object's depth from each shadow view, into that view's layer of the shadow-map array.
@@ -84,7 +84,8 @@ void recordShadowPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd) {
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE); // no culling: winding is moot
     for (const DrawItem &d : s.draws) {
-      const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, view, 0), d.material};
+      const gpu::GpuDrawConstants push =
+          gpu::makeDrawConstants(d.objectIndex, d.faceCount, view, d.material);
       vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
       vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
     }
@@ -117,7 +118,8 @@ void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkComman
     VkPipeline p = flatComputePipeline(
         r, variantFor(d, PipelineKind::Flat, lights, scene, s, o, VK_FORMAT_UNDEFINED, 1));
     if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bound = p);
-    const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
+    const gpu::GpuDrawConstants push =
+        gpu::makeDrawConstants(d.objectIndex, d.faceCount, 0, d.material);
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
     vkCmdDispatch(cmd, (d.faceCount + gpu::kFlatWorkgroupSize - 1) / gpu::kFlatWorkgroupSize, 1, 1);
   }
@@ -206,7 +208,8 @@ void recordObjectDraws(Renderer &r, const GpuScene &s, const Scene &scene, VkCom
                               gpu::kTextureSet, 1, &(boundTexture = d.textureSet), 0, nullptr);
     vkCmdSetFrontFace(cmd,
                       d.flipWinding ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    const gpu::GpuDrawConstants push{glm::uvec4(d.objectIndex, d.faceCount, 0, 0), d.material};
+    const gpu::GpuDrawConstants push =
+        gpu::makeDrawConstants(d.objectIndex, d.faceCount, 0, d.material);
     vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_ALL, 0, sizeof push, &push);
     if (kind == PipelineKind::Flat) // vertices pulled through the index buffer (shaders/flat.vert)
       vkCmdDraw(cmd, d.indexCount, 1, d.firstIndex, 0);

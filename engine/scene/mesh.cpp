@@ -93,9 +93,10 @@ gpu::GpuFace computeFace(const Vertex &v0, const Vertex &v1, const Vertex &v2) {
                    p2 = toDouble(s[2].position);
 
   gpu::GpuFace face;
-  // The mean UV rides in the w components (flat shading samples the texture there).
+  face.center = glm::vec4(glm::vec3((p0 + p1 + p2) / 3.0), 0.0f);
+  // The mean UV, where flat shading samples the texture (gpu::faceCentroidUv).
   const glm::dvec2 uv = (glm::dvec2(s[0].uv) + glm::dvec2(s[1].uv) + glm::dvec2(s[2].uv)) / 3.0;
-  face.center = glm::vec4(glm::vec3((p0 + p1 + p2) / 3.0), float(uv.x));
+  const auto withUv = [&](gpu::GpuFace f) { return gpu::withFaceCentroidUv(f, glm::vec2(uv)); };
 
   const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
   if (!isDegenerate(n, p1 - p0, p2 - p1, p0 - p2)) {
@@ -103,14 +104,14 @@ gpu::GpuFace computeFace(const Vertex &v0, const Vertex &v1, const Vertex &v2) {
     const glm::dvec3 a = toDouble(v0.position);
     const glm::dvec3 winding = glm::cross(toDouble(v1.position) - a, toDouble(v2.position) - a);
     const glm::dvec3 unit = glm::normalize(n);
-    face.normal = glm::vec4(glm::vec3(glm::dot(unit, winding) < 0.0 ? -unit : unit), float(uv.y));
-    return face;
+    face.normal = glm::vec4(glm::vec3(glm::dot(unit, winding) < 0.0 ? -unit : unit), 0.0f);
+    return withUv(face);
   }
   const glm::dvec3 sum = toDouble(s[0].normal) + toDouble(s[1].normal) + toDouble(s[2].normal);
   const double length = glm::length(sum);
-  face.normal = length > kCancelledRatio ? glm::vec4(glm::vec3(sum / length), float(uv.y))
-                                         : glm::vec4(0.0f, 0.0f, 1.0f, float(uv.y));
-  return face;
+  face.normal = length > kCancelledRatio ? glm::vec4(glm::vec3(sum / length), 0.0f)
+                                         : glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
+  return withUv(face);
 }
 
 } // namespace

@@ -7,19 +7,13 @@
 #include "image/image_io.h"
 #include "view/camera_control.h"
 #include "view/viewer_frame.h"
+#include "core/stats.h"
 #include "view/viewer_script.h"
 #include "view/viewer_state.h"
 
 namespace sl {
 
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // What the window's callbacks reach (its user pointer). The frame is torn down before the state
 // whose panel ImGui draws.

@@ -28,7 +28,7 @@ endfunction()
 
 # ---- the bottom: utilities and the GPU ABI -------------------------------------------------------
 
-shadelab_layer(core SOURCES atomic_file.cpp log.cpp srgb.cpp LIBS glm::glm fmt::fmt)
+shadelab_layer(core SOURCES atomic_file.cpp log.cpp srgb.cpp text.cpp LIBS glm::glm fmt::fmt)
 
 # The GPU ABI: the C++ view of the structs, constants and enums that shaders/include/shadelab
 # shares with GLSL (abi/shared_types.h), and the prelude that lets those headers compile as C++.
@@ -62,7 +62,12 @@ shadelab_layer(shading SOURCES pack.cpp shadow_views.cpp LAYERS texture)
 # replaced by ours so that every image goes through one path), the scene writer.
 find_package(TinyGLTF REQUIRED)
 shadelab_layer(io
-  SOURCES scene_loader.cpp scene_writer.cpp gltf_import.cpp gltf_scene.cpp
+  SOURCES json_reader.cpp
+          scene_loader.cpp scene_values.cpp scene_lights.cpp scene_materials.cpp scene_objects.cpp
+          scene_environment.cpp scene_writer.cpp
+          gltf_import.cpp gltf_messages.cpp gltf_json.cpp gltf_container.cpp gltf_schema.cpp
+          gltf_files.cpp gltf_accessors.cpp gltf_meshes.cpp gltf_materials.cpp gltf_nodes.cpp
+          gltf_scene.cpp
   LAYERS shading LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS TinyGLTF::TinyGLTF)
 
 # The CPU reference renderers: the exact ray caster and the rasteriser the GPU tests compare with.

@@ -9,7 +9,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets=(test_scene_loader test_primitives test_metrics test_raster_reference test_exact_reference
-         test_hard_cases test_mapping test_texture test_texture_image test_gltf test_scene_writer
+         test_hard_cases test_mapping test_texture test_texture_image test_gltf_geometry
+         test_gltf_schema test_gltf_materials test_gltf_models test_scene_writer
          test_cube_environment test_png_encoder)
 cmake -S . -B build-asan -G Ninja -DSHADELAB_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-asan --target shadelab "${targets[@]}"

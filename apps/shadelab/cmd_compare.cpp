@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/shadelab/commands.h"
+#include "core/text.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
 
@@ -57,12 +58,7 @@ CompareMask parseMask(const std::string &name) {
 }
 
 // OpenImageIO's messages can span lines; the CLI promises one.
-std::string oneLine(std::string message) {
-  for (char &c : message)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!message.empty() && message.back() == ' ') message.pop_back();
-  return message;
-}
+std::string oneLine(const std::string &message) { return sl::oneLine(message, {.breaks = "\n\r"}); }
 
 Result<ImageF> readInput(const std::string &path, bool linear) {
   std::error_code ec;

@@ -6,16 +6,14 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <set>
-#include <span>
 #include <sstream>
-#include <unordered_set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "batch/job_messages.h"
-#include "io/json_describe.h"
+#include "core/text.h"
+#include "io/json_reader.h"
 #include "io/scene_loader.h"
 
 namespace sl {
@@ -24,141 +22,26 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-using Fields = std::span<const std::string_view>;
 
-// Thrown while reading, caught in parseJobFile and turned into an Error.
-struct JobFileError {
-  std::string path;
-  std::string problem;
-};
+// The job file's checks on the JSON-with-path layer (io/json_reader.h) the scene loader uses,
+// in its wording (docs/scene-format.md).
 
-[[noreturn]] void fail(std::string path, std::string problem) {
-  throw JobFileError{std::move(path), std::move(problem)};
+// Unknown fields are listed even after a spelling hint.
+void checkJobFields(const JsonNode &object, FieldNames allowed) {
+  checkFields(object, allowed, {.unknown = UnknownField::HintAndList});
 }
 
-// ---- field paths and values (the scene loader's conventions, docs/scene-format.md) -------------
-
-std::string keyPath(std::string_view parent, std::string_view key) {
-  const bool plain = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-  });
-  if (!plain) return fmt::format("{}[{}]", parent, Json(std::string(key)).dump());
-  return parent.empty() ? std::string(key) : fmt::format("{}.{}", parent, key);
-}
-
-std::string indexPath(std::string_view parent, std::size_t i) {
-  return fmt::format("{}[{}]", parent, i);
-}
-
-// Follows the parser to know the path of the value being read, so that duplicate keys (which
-// nlohmann would collapse) and number overflow (which it reports without a position) name a field.
-class ParsePath {
-public:
-  void onEvent(Json::parse_event_t event, const Json &parsed) {
-    using E = Json::parse_event_t;
-    if (event == E::object_start || event == E::array_start) {
-      started();
-      frames_.push_back({event == E::array_start, 0, {}, {}});
-    } else if (event == E::object_end || event == E::array_end) {
-      frames_.pop_back();
-    } else if (event == E::key) {
-      frames_.back().key = parsed.get<std::string>();
-      if (!frames_.back().keys.insert(frames_.back().key).second)
-        fail(current(), "duplicate field");
-    } else if (event == E::value) {
-      started();
-    }
-  }
-  std::string current() const {
-    std::string path;
-    for (std::size_t i = 0; i < frames_.size(); ++i) {
-      const Frame &f = frames_[i];
-      const std::size_t index = i + 1 < frames_.size() ? f.elements - 1 : f.elements;
-      path = f.array ? indexPath(path, index) : keyPath(path, f.key);
-    }
-    return path;
-  }
-
-private:
-  struct Frame {
-    bool array;
-    std::size_t elements;
-    std::string key;
-    std::unordered_set<std::string> keys;
-  };
-  void started() {
-    if (!frames_.empty() && frames_.back().array) ++frames_.back().elements;
-  }
-  std::vector<Frame> frames_;
-};
-
-std::string describe(const Json &j) { return describeJson(j); }
-
-struct Node {
-  const Json *json;
-  std::string path;
-  const Json &operator*() const { return *json; }
-  const Json *operator->() const { return json; }
-};
-
-std::optional<Node> member(const Node &object, std::string_view key) {
-  auto it = object->find(std::string(key));
-  if (it == object->end()) return std::nullopt;
-  return Node{&*it, keyPath(object.path, key)};
-}
-
-Node element(const Node &array, std::size_t i) {
-  return Node{&(*array)[i], indexPath(array.path, i)};
-}
-
-void expectObject(const Node &n) {
-  if (!n->is_object()) fail(n.path, "must be an object, got " + describe(*n));
-}
-
-void checkFields(const Node &object, Fields allowed) {
-  for (auto it = object->begin(); it != object->end(); ++it) {
-    if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
-    std::string expected;
-    for (std::string_view a : allowed) expected += (expected.empty() ? "" : ", ") + std::string(a);
-    fail(keyPath(object.path, it.key()), fmt::format("unknown field{}; expected one of: {}",
-                                                     spellingHint(it.key(), allowed), expected));
-  }
-}
-
-std::string readString(const Node &n) {
-  if (!n->is_string()) fail(n.path, "must be a string, got " + describe(*n));
-  return n->get<std::string>();
-}
-
-bool readBool(const Node &n) {
-  if (!n->is_boolean()) fail(n.path, "must be true or false, got " + describe(*n));
-  return n->get<bool>();
-}
-
-double readNumber(const Node &n) {
-  if (!n->is_number()) fail(n.path, "must be a number, got " + describe(*n));
-  const double v = n->get<double>();
+// A number the renderer stores as a float.
+double readNumber32(const JsonNode &n) {
+  const double v = numberValue(n);
   if (!std::isfinite(v) || std::fabs(v) > 3.4e38)
-    fail(n.path, fmt::format("must be a finite 32-bit float, got {}", v));
+    failAt(n, fmt::format("must be a finite 32-bit float, got {}", v));
   return v;
 }
 
-std::uint32_t readIntegerIn(const Node &n, std::int64_t min, std::int64_t max) {
-  const bool integral = n->is_number_integer() || n->is_number_unsigned() ||
-                        (n->is_number_float() && std::isfinite(n->get<double>()) &&
-                         n->get<double>() == std::floor(n->get<double>()));
-  if (!integral) fail(n.path, "must be an integer, got " + describe(*n));
-  const double v = n->get<double>(); // exact for every value in range
-  if (v < double(min)) fail(n.path, fmt::format("must be ≥ {}, got {}", min, n->dump()));
-  if (v > double(max)) fail(n.path, fmt::format("must be ≤ {}, got {}", max, n->dump()));
-  return std::uint32_t(v);
-}
-
-glm::vec3 readVec3(const Node &n) {
-  if (!n->is_array() || n->size() != 3)
-    fail(n.path, "must be an array of 3 numbers, got " + describe(*n));
-  return {float(readNumber(element(n, 0))), float(readNumber(element(n, 1))),
-          float(readNumber(element(n, 2)))};
+glm::vec3 readVec3(const JsonNode &n) {
+  const auto a = readArray<3>(n, "numbers", readNumber32);
+  return {float(a[0]), float(a[1]), float(a[2])};
 }
 
 // ---- output patterns ---------------------------------------------------------------------------
@@ -174,10 +57,10 @@ OutputPattern::Field placeholderField(std::string_view name) {
 }
 
 // "{frame:04}" and the like; "{{" and "}}" are literal braces.
-OutputPattern parsePattern(const Node &n) {
+OutputPattern parsePattern(const JsonNode &n) {
   OutputPattern p;
   p.text = readString(n);
-  if (p.text.empty()) fail(n.path, "must not be empty");
+  if (p.text.empty()) failAt(n, "must not be empty");
   std::string literal;
   auto flush = [&] {
     if (!literal.empty()) p.parts.push_back({OutputPattern::Field::Literal, literal, 0});
@@ -189,26 +72,24 @@ OutputPattern parsePattern(const Node &n) {
       literal += t[i++];
       continue;
     }
-    if (t[i] == '}')
-      fail(n.path, fmt::format("unmatched '}}' at character {}; write '}}}}'", i + 1));
+    if (t[i] == '}') failAt(n, fmt::format("unmatched '}}' at character {}; write '}}}}'", i + 1));
     if (t[i] != '{') {
       literal += t[i];
       continue;
     }
     const std::size_t close = t.find('}', i);
     if (close == std::string::npos)
-      fail(n.path, fmt::format("unmatched '{{' at character {}; write '{{{{'", i + 1));
+      failAt(n, fmt::format("unmatched '{{' at character {}; write '{{{{'", i + 1));
     const std::string body = t.substr(i + 1, close - i - 1);
     const std::size_t colon = body.find(':');
     const std::string name = body.substr(0, colon);
     OutputPattern::Part part{placeholderField(name), {}, 0};
     if (part.field == OutputPattern::Field::Literal)
-      fail(n.path,
-           fmt::format("unknown placeholder {{{}}}{}; expected {{job}}, {{index}}, "
-                       "{{scene}}, {{shading}} or {{frame}}",
-                       name,
-                       spellingHint(name, std::array<std::string_view, 5>{"job", "index", "scene",
-                                                                          "shading", "frame"})));
+      failAt(n, fmt::format("unknown placeholder {{{}}}{}; expected {{job}}, {{index}}, "
+                            "{{scene}}, {{shading}} or {{frame}}",
+                            name,
+                            spellingHint(name, std::array<std::string_view, 5>{
+                                                   "job", "index", "scene", "shading", "frame"})));
     if (colon != std::string::npos) {
       const std::string spec = body.substr(colon + 1);
       const bool digits = spec.size() >= 2 && spec.size() <= 3 && spec[0] == '0' &&
@@ -216,9 +97,9 @@ OutputPattern parsePattern(const Node &n) {
       const bool numeric =
           part.field == OutputPattern::Field::Frame || part.field == OutputPattern::Field::Index;
       if (!digits || !numeric || std::stoi(spec) < 1 || std::stoi(spec) > 20)
-        fail(n.path, fmt::format("{{{}}}: unsupported format ':{}'; only {{frame}} and {{index}} "
-                                 "take one, a zero-padded width such as {{frame:04}}",
-                                 name, spec));
+        failAt(n, fmt::format("{{{}}}: unsupported format ':{}'; only {{frame}} and {{index}} "
+                              "take one, a zero-padded width such as {{frame:04}}",
+                              name, spec));
       part.width = std::uint32_t(std::stoi(spec));
     }
     flush();
@@ -237,191 +118,181 @@ constexpr std::string_view kJobFields[] = {
     "linear", "camera",  "lights", "materials", "turntable", "camera_path", "frames"};
 constexpr std::string_view kTurntableFields[] = {"frames", "axis", "degrees"};
 
-std::vector<JobShading> readShadings(const Node &n) {
-  std::vector<Node> names;
+std::vector<JobShading> readShadings(const JsonNode &n) {
+  std::vector<JsonNode> names;
   if (n->is_array()) {
-    if (n->empty()) fail(n.path, "must list at least one method");
+    if (n->empty()) failAt(n, "must list at least one method");
     for (std::size_t i = 0; i < n->size(); ++i) names.push_back(element(n, i));
   } else {
     names.push_back(n);
   }
   std::vector<JobShading> out;
-  for (const Node &e : names) {
+  for (const JsonNode &e : names) {
     if (!e->is_string())
-      fail(e.path, "must be a shading method (\"flat\", \"gouraud\", \"phong\") or an array of "
-                   "them, got " +
-                       describe(*e));
+      failAt(e, "must be a shading method (\"flat\", \"gouraud\", \"phong\") or an array of "
+                "them, got " +
+                    describeJson(*e));
     const std::string name = e->get<std::string>();
     const std::optional<ShadingMethod> m = parseShadingMethod(name);
     if (!m)
-      fail(e.path,
-           fmt::format("unknown shading method '{}'; expected flat, gouraud or phong", name));
+      failAt(e, fmt::format("unknown shading method '{}'; expected flat, gouraud or phong", name));
     if (std::find(out.begin(), out.end(), JobShading(m)) != out.end())
-      fail(e.path, fmt::format("'{}' is listed twice", name));
+      failAt(e, fmt::format("'{}' is listed twice", name));
     out.push_back(m);
   }
   return out;
 }
 
-glm::uvec2 readSize(const Node &n) {
-  if (!n->is_array() || n->size() != 2)
-    fail(n.path, "must be an array of 2 integers [width, height], got " + describe(*n));
-  return {readIntegerIn(element(n, 0), 1, kMaxImageExtent),
-          readIntegerIn(element(n, 1), 1, kMaxImageExtent)};
+glm::uvec2 readSize(const JsonNode &n) {
+  const auto size = readArray<2>(n, "integers [width, height]", [](const JsonNode &e) {
+    return readIntegerIn(e, 1, kMaxImageExtent);
+  });
+  return {size[0], size[1]};
 }
 
-Turntable readTurntable(const Node &n) {
+Turntable readTurntable(const JsonNode &n) {
   expectObject(n);
-  checkFields(n, kTurntableFields);
+  checkJobFields(n, kTurntableFields);
   Turntable t;
-  const std::optional<Node> frames = member(n, "frames");
-  if (!frames) fail(keyPath(n.path, "frames"), "missing; a turntable needs a frame count");
-  t.frames = readIntegerIn(*frames, 1, kMaxBatchFrames);
-  if (auto f = member(n, "axis")) {
-    const glm::dvec3 axis(readVec3(*f));
-    if (!(glm::length(axis) > 0.0)) fail(f->path, "must not be zero-length");
+  const JsonNode frames = member(n, "frames");
+  if (!frames) failAt(frames, "missing; a turntable needs a frame count");
+  t.frames = readIntegerIn(frames, 1, kMaxBatchFrames);
+  if (const JsonNode f = member(n, "axis")) {
+    const glm::dvec3 axis(readVec3(f));
+    if (!(glm::length(axis) > 0.0)) failAt(f, "must not be zero-length");
     t.axis = glm::vec3(axis / glm::length(axis));
   }
-  if (auto f = member(n, "degrees")) t.degrees = float(readNumber(*f));
+  if (const JsonNode f = member(n, "degrees")) t.degrees = float(readNumber32(f));
   return t;
 }
 
 // A camera object (the scene file's camera fields) kept as text. Its fields are the scene
 // format's, so the scene loader checks them when the job starts (job_scene.h).
-std::string readCameraFields(const Node &n) {
+std::string readCameraFields(const JsonNode &n) {
   expectObject(n);
   return n->dump();
 }
 
-std::vector<CameraKey> readCameraPath(const Node &n) {
+std::vector<CameraKey> readCameraPath(const JsonNode &n) {
   if (!n->is_array() || n->empty())
-    fail(n.path, "must be an array of at least one key (camera fields), got " + describe(*n));
+    failAt(n, "must be an array of at least one key (camera fields), got " + describeJson(*n));
   std::vector<CameraKey> keys;
   for (std::size_t i = 0; i < n->size(); ++i) keys.push_back({readCameraFields(element(n, i))});
   return keys;
 }
 
-std::string readMaterialOverrides(const Node &n) {
+std::string readMaterialOverrides(const JsonNode &n) {
   if (!n->is_object())
-    fail(n.path,
-         "must be an object mapping material names to material fields, got " + describe(*n));
-  for (auto it = n->begin(); it != n->end(); ++it)
-    expectObject({&it.value(), keyPath(n.path, it.key())});
+    failAt(n,
+           "must be an object mapping material names to material fields, got " + describeJson(*n));
+  forEachMember(n, [](const std::string &, const JsonNode &fields) { expectObject(fields); });
   return n->dump();
 }
 
-void checkName(const Node &n, const std::string &name) {
-  if (name.empty()) fail(n.path, "must not be empty");
+void checkName(const JsonNode &n, const std::string &name) {
+  if (name.empty()) failAt(n, "must not be empty");
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-      fail(n.path, fmt::format("'{}': names may hold only letters, digits, '_', '-' and '.' "
-                               "(they become part of file names)",
-                               name));
+      failAt(n, fmt::format("'{}': names may hold only letters, digits, '_', '-' and '.' "
+                            "(they become part of file names)",
+                            name));
 }
 
 // Which placeholders the output must have so that every work item gets its own file.
-void checkPatternCovers(const BatchJob &job, const Node &output) {
+void checkPatternCovers(const BatchJob &job, const JsonNode &output) {
   using F = OutputPattern::Field;
   if (job.shadings.size() > 1 && !job.output.uses(F::Shading))
-    fail(output.path, fmt::format("the job renders {} shading methods but the pattern has no "
-                                  "{{shading}}, so they would overwrite each other",
-                                  job.shadings.size()));
+    failAt(output, fmt::format("the job renders {} shading methods but the pattern has no "
+                               "{{shading}}, so they would overwrite each other",
+                               job.shadings.size()));
   if (job.frames > 1 && !job.output.uses(F::Frame))
-    fail(output.path, fmt::format("the job renders {} frames but the pattern has no {{frame}}, so "
-                                  "they would overwrite each other",
-                                  job.frames));
+    failAt(output, fmt::format("the job renders {} frames but the pattern has no {{frame}}, so "
+                               "they would overwrite each other",
+                               job.frames));
 }
 
-BatchJob readJob(const Node &n, std::uint32_t index, const JobFile &file, const fs::path &source) {
+BatchJob readJob(const JsonNode &n, std::uint32_t index, const JobFile &file,
+                 const fs::path &source) {
   expectObject(n);
-  checkFields(n, kJobFields);
+  checkJobFields(n, kJobFields);
   BatchJob job;
   job.index = index;
   job.fieldPath = n.path;
-  if (auto f = member(n, "comment")) readString(*f);
-  if (auto f = member(n, "name")) {
-    job.name = readString(*f);
-    checkName(*f, job.name);
+  if (const JsonNode f = member(n, "comment")) readString(f);
+  if (const JsonNode f = member(n, "name")) {
+    job.name = readString(f);
+    checkName(f, job.name);
   }
   job.label = job.name.empty() ? std::to_string(index) : job.name;
-  const std::optional<Node> scene = member(n, "scene");
-  if (!scene) fail(keyPath(n.path, "scene"), "missing; every job needs a scene file");
-  const std::string scenePath = readString(*scene);
-  if (scenePath.empty()) fail(scene->path, "must not be empty");
+  const JsonNode scene = member(n, "scene");
+  if (!scene) failAt(scene, "missing; every job needs a scene file");
+  const std::string scenePath = readString(scene);
+  if (scenePath.empty()) failAt(scene, "must not be empty");
   job.scene = fs::path(scenePath).is_absolute() ? fs::path(scenePath) : file.directory / scenePath;
-  const std::optional<Node> output = member(n, "output");
-  if (!output) fail(keyPath(n.path, "output"), "missing; every job needs an output file pattern");
-  job.output = parsePattern(*output);
-  if (auto f = member(n, "shading")) job.shadings = readShadings(*f);
-  if (auto f = member(n, "size")) job.size = readSize(*f);
-  if (auto f = member(n, "samples")) {
-    job.samples = readIntegerIn(*f, 1, 64);
+  const JsonNode output = member(n, "output");
+  if (!output) failAt(output, "missing; every job needs an output file pattern");
+  job.output = parsePattern(output);
+  if (const JsonNode f = member(n, "shading")) job.shadings = readShadings(f);
+  if (const JsonNode f = member(n, "size")) job.size = readSize(f);
+  if (const JsonNode f = member(n, "samples")) {
+    job.samples = readIntegerIn(f, 1, 64);
     // Which powers of two a device offers is checked when the job starts.
     if ((*job.samples & (*job.samples - 1)) != 0)
-      fail(f->path, fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", *job.samples));
+      failAt(f, fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", *job.samples));
   }
-  if (auto f = member(n, "linear")) job.linear = readBool(*f);
-  if (auto f = member(n, "camera")) job.cameraOverride = readCameraFields(*f);
-  if (auto f = member(n, "materials")) job.materialsOverride = readMaterialOverrides(*f);
-  if (auto f = member(n, "lights")) {
+  if (const JsonNode f = member(n, "linear")) job.linear = readBool(f);
+  if (const JsonNode f = member(n, "camera")) job.cameraOverride = readCameraFields(f);
+  if (const JsonNode f = member(n, "materials")) job.materialsOverride = readMaterialOverrides(f);
+  if (const JsonNode f = member(n, "lights")) {
     // They replace the scene's whole, so the scene loader can check them now, exactly like a
     // scene file's.
-    const FieldOrigin origin{"lights", f->path};
-    Result<Scene> lights = parseSceneFragment(Json{{"lights", **f}}.dump(), source, {&origin, 1});
+    const FieldOrigin origin{"lights", f.path};
+    Result<Scene> lights = parseSceneFragment(Json{{"lights", *f}}.dump(), source, {&origin, 1});
     if (!lights) throw lights.error();
-    job.lightsOverride = (*f)->dump();
+    job.lightsOverride = f->dump();
   }
-  const std::optional<Node> turntable = member(n, "turntable");
-  const std::optional<Node> path = member(n, "camera_path");
-  const std::optional<Node> frames = member(n, "frames");
-  if (turntable && path)
-    fail(path->path, "a job has either a turntable or a camera path, not both");
+  const JsonNode turntable = member(n, "turntable");
+  const JsonNode path = member(n, "camera_path");
+  const JsonNode frames = member(n, "frames");
+  if (turntable && path) failAt(path, "a job has either a turntable or a camera path, not both");
   if (frames && !path)
-    fail(frames->path, turntable ? "give the turntable's frames in turntable.frames"
-                                 : "applies only to a camera_path");
+    failAt(frames, turntable ? "give the turntable's frames in turntable.frames"
+                             : "applies only to a camera_path");
   if (turntable) {
-    job.turntable = readTurntable(*turntable);
+    job.turntable = readTurntable(turntable);
     job.frames = job.turntable->frames;
   }
   if (path) {
-    job.cameraPath = readCameraPath(*path);
+    job.cameraPath = readCameraPath(path);
     job.frames =
-        frames ? readIntegerIn(*frames, 1, kMaxBatchFrames) : std::uint32_t(job.cameraPath.size());
+        frames ? readIntegerIn(frames, 1, kMaxBatchFrames) : std::uint32_t(job.cameraPath.size());
   }
-  checkPatternCovers(job, *output);
+  checkPatternCovers(job, output);
   return job;
 }
 
-JobFile readJobFile(const Json &json, const fs::path &source) {
-  const Node root{&json, ""};
-  if (!json.is_object()) fail("", "a job file must be a JSON object, got " + describe(json));
-  checkFields(root, kFileFields);
-  if (auto f = member(root, "comment")) readString(*f);
+JobFile readJobFile(const JsonNode &root, const fs::path &source) {
+  if (!root->is_object())
+    failAt("", "a job file must be a JSON object, got " + describeJson(*root));
+  checkJobFields(root, kFileFields);
+  if (const JsonNode f = member(root, "comment")) readString(f);
   JobFile file;
   file.path = source;
   file.directory = source.parent_path();
-  const std::optional<Node> jobs = member(root, "jobs");
-  if (!jobs) fail("jobs", "missing; a job file lists its renders in \"jobs\": [...]");
-  if (!(*jobs)->is_array()) fail(jobs->path, "must be an array of jobs, got " + describe(**jobs));
+  const JsonNode jobs = member(root, "jobs");
+  if (!jobs) failAt(jobs, "missing; a job file lists its renders in \"jobs\": [...]");
+  if (!jobs->is_array()) failAt(jobs, "must be an array of jobs, got " + describeJson(*jobs));
   std::map<std::string, std::string> names; // name -> field path of the job that has it
-  for (std::size_t i = 0; i < (*jobs)->size(); ++i) {
-    const Node n = element(*jobs, i);
+  for (std::size_t i = 0; i < jobs->size(); ++i) {
+    const JsonNode n = element(jobs, i);
     file.jobs.push_back(readJob(n, std::uint32_t(i), file, source));
     const std::string &name = file.jobs.back().name;
     if (name.empty()) continue;
     auto [it, added] = names.emplace(name, n.path);
     if (!added)
-      fail(keyPath(n.path, "name"), fmt::format("'{}' is also the name of {}", name, it->second));
+      failAt(member(n, "name"), fmt::format("'{}' is also the name of {}", name, it->second));
   }
   return file;
-}
-
-std::string_view withoutExceptionId(std::string_view what) {
-  if (!what.empty() && what[0] == '[') {
-    const std::size_t end = what.find("] ");
-    if (end != std::string_view::npos) what.remove_prefix(end + 2);
-  }
-  return what;
 }
 
 } // namespace
@@ -431,28 +302,12 @@ bool OutputPattern::uses(Field f) const {
 }
 
 Result<JobFile> parseJobFile(std::string_view text, const fs::path &source) {
-  ParsePath parsePath;
-  try {
-    const Json json = Json::parse(
-        text.begin(), text.end(),
-        [&](int, Json::parse_event_t event, Json &parsed) {
-          parsePath.onEvent(event, parsed);
-          return true;
-        },
-        /*allow_exceptions=*/true, /*ignore_comments=*/true);
-    return readJobFile(json, source);
-  } catch (const JobFileError &e) {
-    return fileError(source, e.path, e.problem);
-  } catch (const Error &e) {
-    return e; // already a whole message (a fragment read by the scene loader)
-  } catch (const Json::parse_error &e) {
-    return fileError(source, "", withoutExceptionId(e.what()));
-  } catch (const Json::out_of_range &e) {
-    return fileError(source, parsePath.current(),
-                     fmt::format("not a finite number ({})", withoutExceptionId(e.what())));
-  } catch (const std::exception &e) {
-    return fileError(source, "", e.what());
-  }
+  JobFile file;
+  // A lights fragment read by the scene loader throws its Error, a whole message.
+  Result<void> read =
+      readJsonText(text, source, [&](const JsonNode &root) { file = readJobFile(root, source); });
+  if (!read) return read.error();
+  return file;
 }
 
 Result<JobFile> loadJobFile(const fs::path &path) {

@@ -1,23 +1,20 @@
 #pragma once
 // Messages about a job file in the scene loader's form (docs/scene-format.md#errors), one line:
 //   FILE: FIELD.PATH: problem
-// and the bridge that lets the scene loader check the parts of a job that use the scene file's
-// schema (lights, camera, materials), with its messages re-based onto the job file.
+// (fileError, io/json_reader.h; spellingHint, core/text.h), and the bridge that lets the scene
+// loader check the parts of a job that use the scene file's schema (lights, camera, materials),
+// with its messages re-based onto the job file.
 #include <filesystem>
 #include <span>
 #include <string>
 #include <string_view>
 
 #include "core/result.h"
+#include "core/text.h"
+#include "io/json_reader.h"
 #include "scene/scene.h"
 
 namespace sl {
-
-// "FILE: PATH: problem", or "FILE: problem" for an empty path; control characters escaped.
-Error fileError(const std::filesystem::path &file, std::string_view path, std::string_view problem);
-
-// "; did you mean 'x'?" when a candidate is within two edits of `name`, else "".
-std::string spellingHint(std::string_view name, std::span<const std::string_view> candidates);
 
 // Where a top-level field of scene JSON came from in a job file: "lights" -> "jobs[1].lights".
 struct FieldOrigin {

@@ -8,15 +8,15 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include "core/text.h"
+
 namespace sl {
 
 namespace {
 
 // OpenImageIO's messages may span lines; ours are one line.
-std::string oneLine(std::string text) {
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text.empty() ? "unknown error" : text;
+std::string oneLine(const std::string &text) {
+  return sl::oneLine(text, {.breaks = "\n", .whenEmpty = "unknown error"});
 }
 
 // Decoders are picked by file extension; bytes in memory get one from their MIME type or their

@@ -1,0 +1,52 @@
+#pragma once
+// The last stage of the glTF import: tinygltf's model converted into an sl::Scene. What the
+// converters of meshes (gltf_meshes.h), materials (gltf_materials.h) and nodes (gltf_nodes.h)
+// share while they run.
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <tiny_gltf.h>
+
+#include "io/gltf_import.h"
+
+namespace sl::gltf {
+
+struct Converter {
+  const tinygltf::Model &model;
+  const std::vector<std::string> &imageNames;
+  GltfModel out;
+  std::map<std::tuple<int, int, int>, std::uint32_t> meshes; // (mesh, primitive, uv set)
+  std::map<int, std::uint32_t> images;                       // glTF image -> scene image
+  std::map<std::string, std::uint32_t> imageSources;         // buffer view or file -> scene image
+  std::vector<int> uvSets;                                   // per glTF material
+  std::optional<std::uint32_t> defaultMaterial;
+  std::set<std::pair<int, int>> warnedPrimitives;
+  std::uint64_t vertexTotal = 0, triangleTotal = 0; // in meshes
+  std::uint64_t instancedVertices = 0;              // in objects: a mesh counts per instance
+
+  void warn(std::string message) { out.warnings.push_back(std::move(message)); }
+};
+
+// A unit vector, or nullopt for a zero or non-finite one.
+inline std::optional<glm::vec3> unit(glm::dvec3 v) {
+  const double length = glm::length(v);
+  if (!(length > 1e-30) || !std::isfinite(length)) return std::nullopt;
+  return glm::vec3(v / length);
+}
+
+// The extension `name` of an object, or null.
+inline const tinygltf::Value *extension(const tinygltf::ExtensionMap &extensions,
+                                        const std::string &name) {
+  const auto it = extensions.find(name);
+  return it == extensions.end() ? nullptr : &it->second;
+}
+
+} // namespace sl::gltf

@@ -1,0 +1,165 @@
+#include "io/gltf_materials.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "io/gltf_messages.h"
+#include "texture/texture_image.h"
+
+namespace sl::gltf {
+
+namespace {
+
+double numberIn(const tinygltf::Value &object, const std::string &key, double fallback) {
+  if (!object.IsObject() || !object.Has(key)) return fallback;
+  const tinygltf::Value &v = object.Get(key);
+  return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+
+std::optional<glm::dvec3> vec3In(const tinygltf::Value &object, const std::string &key) {
+  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
+  const tinygltf::Value &v = object.Get(key);
+  if (!v.IsArray() || v.ArrayLen() != 3) return std::nullopt;
+  return glm::dvec3(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble(),
+                    v.Get(2).GetNumberAsDouble());
+}
+
+std::optional<glm::vec2> vec2In(const tinygltf::Value &object, const std::string &key) {
+  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
+  const tinygltf::Value &v = object.Get(key);
+  if (!v.IsArray() || v.ArrayLen() != 2) return std::nullopt;
+  return glm::vec2(float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()));
+}
+
+// α from roughness (Walter et al.'s Blinn-Phong equivalent of a Beckmann lobe, with glTF's
+// α_r = roughness²): α = 2/r⁴ − 2, r clamped to [0.05, 1], α clamped to [1, 10000].
+float shininessFromRoughness(double roughness) {
+  const double r = std::clamp(roughness, 0.05, 1.0);
+  return float(std::clamp(2.0 / (r * r * r * r) - 2.0, 1.0, 10000.0));
+}
+
+WrapMode wrapMode(int gl) {
+  if (gl == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return WrapMode::Mirror;
+  if (gl == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return WrapMode::Clamp;
+  return WrapMode::Repeat;
+}
+
+// Mipmapped or undefined minification: trilinear (mipmaps are generated).
+TextureFilter textureFilter(int minFilter) {
+  if (minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST) return TextureFilter::Nearest;
+  if (minFilter == TINYGLTF_TEXTURE_FILTER_LINEAR) return TextureFilter::Linear;
+  return TextureFilter::Trilinear;
+}
+
+// The scene image of glTF image `index`, decoded on first use.
+std::uint32_t sceneImage(Converter &cv, int index) {
+  if (auto it = cv.images.find(index); it != cv.images.end()) return it->second;
+  const tinygltf::Image &image = cv.model.images.at(std::size_t(index));
+  const std::string &name = cv.imageNames.at(std::size_t(index));
+  // Images that share a buffer view or file share one decoded image: a small file must not
+  // decode the same large image many times.
+  const std::string source = image.bufferView >= 0 ? fmt::format("bufferView {}", image.bufferView)
+                             : image.uri.empty()   ? std::string()
+                                                   : "uri " + image.uri;
+  if (auto it = cv.imageSources.find(source); !source.empty() && it != cv.imageSources.end())
+    return cv.images[index] = it->second;
+  if (image.image.empty()) fail(fmt::format("images[{}]: no image data", index));
+  Result<TextureImage> decoded =
+      decodeTextureImage(image.image.data(), image.image.size(), name, image.mimeType, true);
+  if (!decoded) fail(fmt::format("images[{}]: {}", index, libraryMessage(decoded.error().message)));
+  // An external file (not a buffer view or data URI): a scene file can refer to it too.
+  if (image.bufferView < 0 && !image.uri.empty() && image.uri.rfind("data:", 0) != 0)
+    decoded->source = imageFileSource(name, true);
+  cv.out.scene.images.push_back(std::move(decoded.value()));
+  const auto sceneIndex = std::uint32_t(cv.out.scene.images.size() - 1);
+  cv.images.emplace(index, sceneIndex);
+  if (!source.empty()) cv.imageSources.emplace(source, sceneIndex);
+  return sceneIndex;
+}
+
+// The base colour texture of material `index`, and the uv set it reads.
+std::optional<TextureRef> baseColorTexture(Converter &cv, int index, int &uvSet) {
+  const tinygltf::TextureInfo &info =
+      cv.model.materials[std::size_t(index)].pbrMetallicRoughness.baseColorTexture;
+  uvSet = 0;
+  if (info.index < 0) return std::nullopt;
+  const tinygltf::Texture &texture = cv.model.textures.at(std::size_t(info.index));
+  if (texture.source < 0) {
+    cv.warn(fmt::format("materials[{}]: texture {} has no source image (an extension's format?); "
+                        "the material is untextured",
+                        index, info.index));
+    return std::nullopt;
+  }
+  TextureRef ref;
+  ref.image = sceneImage(cv, texture.source);
+  if (texture.sampler >= 0) {
+    const tinygltf::Sampler &s = cv.model.samplers.at(std::size_t(texture.sampler));
+    ref.wrap = {wrapMode(s.wrapS), wrapMode(s.wrapT)};
+    ref.filter = textureFilter(s.minFilter);
+  }
+  uvSet = info.texCoord;
+  if (const tinygltf::Value *t = extension(info.extensions, "KHR_texture_transform")) {
+    ref.offset = vec2In(*t, "offset").value_or(glm::vec2(0.0f));
+    ref.scale = vec2In(*t, "scale").value_or(glm::vec2(1.0f));
+    ref.rotation = float(numberIn(*t, "rotation", 0.0));
+    uvSet = int(numberIn(*t, "texCoord", uvSet));
+  }
+  return ref;
+}
+
+// glTF metallic-roughness onto Phong (docs/gltf.md, "Materials").
+Material convertMaterial(const tinygltf::Material &m, std::string name) {
+  Material out;
+  out.name = std::move(name);
+  const tinygltf::PbrMetallicRoughness &pbr = m.pbrMetallicRoughness;
+  glm::dvec3 base(1.0);
+  if (pbr.baseColorFactor.size() >= 3)
+    base = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]};
+  const double metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
+  out.diffuse = glm::vec3(base);
+  out.ambient = out.diffuse;
+  if (const tinygltf::Value *s = extension(m.extensions, "KHR_materials_specular"))
+    out.specular = glm::vec3(vec3In(*s, "specularColorFactor").value_or(glm::dvec3(1.0)) *
+                             numberIn(*s, "specularFactor", 1.0));
+  else
+    out.specular = glm::vec3(0.04 * (1.0 - metallic) + base * metallic);
+  out.shininess = shininessFromRoughness(pbr.roughnessFactor);
+  out.specularModel = SpecularModel::Blinn;
+  glm::dvec3 emissive(0.0);
+  if (m.emissiveFactor.size() == 3)
+    emissive = {m.emissiveFactor[0], m.emissiveFactor[1], m.emissiveFactor[2]};
+  if (const tinygltf::Value *e = extension(m.extensions, "KHR_materials_emissive_strength"))
+    emissive *= numberIn(*e, "emissiveStrength", 1.0);
+  out.emissive = glm::vec3(emissive);
+  if (!std::isfinite(out.emissive.x + out.emissive.y + out.emissive.z))
+    fail(fmt::format("material {}: emissive colour overflows a 32-bit float",
+                     nameForMessage(out.name)));
+  return out;
+}
+
+} // namespace
+
+void importMaterials(Converter &cv) {
+  for (std::size_t i = 0; i < cv.model.materials.size(); ++i) {
+    const tinygltf::Material &m = cv.model.materials[i];
+    Material material = convertMaterial(m, m.name.empty() ? fmt::format("material {}", i) : m.name);
+    int uvSet = 0;
+    material.texture = baseColorTexture(cv, int(i), uvSet);
+    cv.uvSets.push_back(uvSet);
+    if (m.alphaMode != "OPAQUE")
+      cv.warn(fmt::format("materials[{}]: alphaMode {} is drawn opaque", i, m.alphaMode));
+    cv.out.scene.materials.push_back(std::move(material));
+  }
+}
+
+std::uint32_t defaultMaterial(Converter &cv) {
+  if (!cv.defaultMaterial) {
+    cv.out.scene.materials.push_back(convertMaterial(tinygltf::Material(), "default"));
+    cv.defaultMaterial = std::uint32_t(cv.out.scene.materials.size() - 1);
+  }
+  return *cv.defaultMaterial;
+}
+
+} // namespace sl::gltf

@@ -1,0 +1,203 @@
+// The glTF importer's materials, textures, lights and cameras (docs/gltf.md): metallic-roughness
+// onto Phong, samplers and KHR_texture_transform, images decoded once, KHR_lights_punctual and
+// both camera projections, from small files built in memory.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <set>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gltf_test_support.h"
+#include "io/gltf_import.h"
+#include "io/scene_loader.h"
+
+namespace sl {
+namespace {
+
+using namespace gltf_test;
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+// ---- materials, lights, cameras ----------------------------------------------------------------
+
+TEST(GltfImport, MaterialsMapMetallicRoughnessOntoPhong) {
+  Builder b;
+  const int pos = b.floats(kSquare, "VEC3", 3);
+  b.doc["materials"] = {
+      {{"name", "plastic"},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {0.5, 0.25, 1, 1}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 0.5}}},
+       {"emissiveFactor", {1, 0.5, 0}},
+       {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}},
+      {{"pbrMetallicRoughness",
+        {{"baseColorFactor", {0.5, 0.5, 0.5, 1}},
+         {"metallicFactor", 1.0},
+         {"roughnessFactor", 1.0}}},
+       {"extensions",
+        {{"KHR_materials_specular",
+          {{"specularFactor", 0.5}, {"specularColorFactor", {1, 0, 0}}}}}}},
+  };
+  b.meshNode({{"attributes", {{"POSITION", pos}}}, {"mode", 6}, {"material", 0}});
+  b.meshNode({{"attributes", {{"POSITION", pos}}}, {"mode", 6}, {"material", 1}});
+  b.meshNode({{"attributes", {{"POSITION", pos}}}, {"mode", 6}});
+  Result<GltfModel> r = importText(b.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->scene.materials.size(), 3u); // two, and the default for the third primitive
+  const Material &m0 = r->scene.materials[0];
+  EXPECT_EQ(m0.name, "plastic");
+  EXPECT_EQ(m0.diffuse, glm::vec3(0.5f, 0.25f, 1.0f));
+  EXPECT_EQ(m0.ambient, m0.diffuse);
+  EXPECT_NEAR(m0.specular.x, 0.04f, 1e-6f);                // dielectric: 0.04
+  EXPECT_NEAR(m0.shininess, 2.0f / 0.0625f - 2.0f, 1e-3f); // 2/r⁴ − 2 at r = 0.5
+  EXPECT_EQ(m0.specularModel, SpecularModel::Blinn);
+  EXPECT_EQ(m0.emissive, glm::vec3(4.0f, 2.0f, 0.0f));
+  const Material &m1 = r->scene.materials[1];
+  EXPECT_EQ(m1.name, "material 1");
+  EXPECT_EQ(m1.specular, glm::vec3(0.5f, 0.0f, 0.0f)); // KHR_materials_specular wins
+  EXPECT_FLOAT_EQ(m1.shininess, 1.0f);                 // r = 1: the lower clamp
+  const Material &fallback = r->scene.materials[2];
+  EXPECT_EQ(fallback.diffuse, glm::vec3(1.0f)); // glTF's default material: white, metallic
+  EXPECT_EQ(fallback.specular, glm::vec3(1.0f));
+  EXPECT_EQ(r->scene.objects[2].material, 2u);
+}
+
+TEST(GltfImport, LightsAreConvertedAndPlacedByTheirNodes) {
+  Builder b;
+  const double pi = std::numbers::pi;
+  b.doc["extensions"]["KHR_lights_punctual"]["lights"] = {
+      {{"type", "point"}, {"color", {1, 0.5, 0}}, {"intensity", 2}, {"range", 10}},
+      {{"type", "spot"},
+       {"name", "torch"},
+       {"spot", {{"innerConeAngle", 0}, {"outerConeAngle", pi / 4}}}},
+      {{"type", "directional"}, {"intensity", 3}},
+  };
+  const double s = std::sqrt(0.5);
+  b.doc["nodes"] = {
+      {{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+      {{"translation", {0, 4, 0}},
+       {"rotation", {-s, 0, 0, s}}, // −Z turned to −Y
+       {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}},
+      {{"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}},
+  };
+  b.doc["scenes"] = {{{"nodes", {0, 1, 2}}}};
+  Result<GltfModel> r = importText(b.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->scene.lights.size(), 3u);
+  const Light &point = r->scene.lights[0];
+  EXPECT_EQ(point.type, LightType::Point);
+  EXPECT_EQ(point.position, glm::vec3(1, 2, 3));
+  EXPECT_EQ(point.diffuse, glm::vec3(2, 1, 0));
+  EXPECT_EQ(point.specular, point.diffuse);
+  EXPECT_EQ(point.ambient, glm::vec3(0.0f));
+  EXPECT_EQ(point.attenuation, glm::vec3(0, 0, 1));
+  EXPECT_EQ(point.name, "light 0");
+  const Light &spot = r->scene.lights[1];
+  EXPECT_EQ(spot.type, LightType::Spot);
+  EXPECT_EQ(spot.name, "torch");
+  EXPECT_NEAR(spot.cutoffDegrees, 45.0f, 1e-4f);
+  EXPECT_NEAR(spot.direction.y, -1.0f, 1e-6f);
+  // The exponent matches glTF's falloff halfway between the cones (22.5°).
+  const double mid = pi / 8, t = (std::cos(mid) - std::cos(pi / 4)) / (1 - std::cos(pi / 4));
+  EXPECT_NEAR(std::pow(std::cos(mid), double(spot.exponent)), t * t, 1e-5);
+  const Light &sun = r->scene.lights[2];
+  EXPECT_EQ(sun.type, LightType::Directional);
+  EXPECT_EQ(sun.direction, glm::vec3(0, 0, -1));
+  EXPECT_EQ(sun.diffuse, glm::vec3(3.0f));
+}
+
+TEST(GltfImport, InfinitePerspectiveGetsAFarPlaneBeyondTheModel) {
+  Builder b;
+  const int pos = b.floats(kSquare, "VEC3", 3);
+  b.meshNode({{"attributes", {{"POSITION", pos}}}, {"mode", 6}});
+  b.doc["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 1.0}, {"znear", 0.5}}}}};
+  b.doc["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 10}}});
+  b.doc["scenes"][0]["nodes"].push_back(1);
+  Result<GltfModel> r = importText(b.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->cameras.size(), 1u);
+  const Camera &c = r->cameras[0];
+  EXPECT_NEAR(c.fovYDegrees, 57.29578f, 1e-3f);
+  EXPECT_FLOAT_EQ(c.nearPlane, 0.5f);
+  EXPECT_NEAR(c.farPlane, 1.1f * std::sqrt(2.0f + 100.0f), 1e-4f); // farthest corner (1, 1, 0)
+  EXPECT_EQ(c.target, glm::vec3(0, 0, 9));
+}
+
+TEST(GltfImport, TexturesReadSamplerAndTransform) {
+  Builder b;
+  const int pos = b.floats(kSquare, "VEC3", 3);
+  const int uv0 = b.floats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
+  const int uv1 = b.floats({0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f}, "VEC2", 2);
+  b.doc["images"] = {{{"uri", std::string("data:image/png;base64,") + kTinyPng}}};
+  b.doc["samplers"] = {{{"wrapS", 33648}, {"wrapT", 33071}, {"minFilter", 9728}}};
+  b.doc["textures"] = {{{"source", 0}, {"sampler", 0}}, {{"source", 0}}};
+  b.doc["materials"] = {
+      {{"pbrMetallicRoughness",
+        {{"baseColorTexture",
+          {{"index", 0},
+           {"extensions",
+            {{"KHR_texture_transform",
+              {{"offset", {0.25, 0.5}},
+               {"rotation", 0.5},
+               {"scale", {2, 3}},
+               {"texCoord", 1}}}}}}}}}},
+      {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}},
+  };
+  b.meshNode({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv0}, {"TEXCOORD_1", uv1}}},
+              {"mode", 6},
+              {"material", 0}});
+  b.meshNode({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv0}, {"TEXCOORD_1", uv1}}},
+              {"mode", 6},
+              {"material", 1}});
+  Result<GltfModel> r = importText(b.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->scene.images.size(), 1u); // decoded once for both materials
+  EXPECT_EQ(r->scene.images[0].width, 2u);
+  EXPECT_EQ(r->scene.images[0].height, 1u);
+  ASSERT_TRUE(r->scene.materials[0].texture.has_value());
+  const TextureRef &t = *r->scene.materials[0].texture;
+  EXPECT_EQ(t.image, 0u);
+  EXPECT_EQ(t.wrap[0], WrapMode::Mirror);
+  EXPECT_EQ(t.wrap[1], WrapMode::Clamp);
+  EXPECT_EQ(t.filter, TextureFilter::Nearest);
+  EXPECT_EQ(t.offset, glm::vec2(0.25f, 0.5f));
+  EXPECT_EQ(t.scale, glm::vec2(2.0f, 3.0f));
+  EXPECT_FLOAT_EQ(t.rotation, 0.5f);
+  const TextureRef &plain = *r->scene.materials[1].texture;
+  EXPECT_EQ(plain.wrap[0], WrapMode::Repeat);
+  EXPECT_EQ(plain.filter, TextureFilter::Trilinear);
+  // texCoord 1 picks TEXCOORD_1 for the first material's primitive only.
+  const Mesh &first = r->scene.meshes[r->scene.objects[0].mesh.meshIndex];
+  const Mesh &second = r->scene.meshes[r->scene.objects[1].mesh.meshIndex];
+  for (const Vertex &v : first.vertices) EXPECT_EQ(v.uv, glm::vec2(0.5f));
+  EXPECT_NE(second.vertices[0].uv, glm::vec2(0.5f));
+}
+
+TEST(GltfImport, ImagesSharingABufferViewAreDecodedOnce) {
+  Builder b;
+  const int pos = b.floats(kSquare, "VEC3", 3);
+  const int png = b.view(fromBase64(kTinyPng));
+  b.doc["images"] = {{{"bufferView", png}, {"mimeType", "image/png"}},
+                     {{"bufferView", png}, {"mimeType", "image/png"}}};
+  b.doc["textures"] = {{{"source", 0}}, {{"source", 1}}};
+  b.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}},
+                        {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}}};
+  b.meshNode({{"attributes", {{"POSITION", pos}}}, {"mode", 6}, {"material", 0}});
+  Result<GltfModel> r = importText(b.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->scene.images.size(), 1u);
+  EXPECT_EQ(r->scene.images[0].width, 2u);
+  EXPECT_EQ(r->scene.materials[1].texture->image, 0u);
+}
+
+} // namespace
+} // namespace sl

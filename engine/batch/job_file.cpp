@@ -151,7 +151,6 @@ glm::uvec2 readSize(const JsonNode &n) {
 }
 
 Turntable readTurntable(const JsonNode &n) {
-  expectObject(n);
   checkJobFields(n, kTurntableFields);
   Turntable t;
   const JsonNode frames = member(n, "frames");
@@ -213,7 +212,6 @@ void checkPatternCovers(const BatchJob &job, const JsonNode &output) {
 
 BatchJob readJob(const JsonNode &n, std::uint32_t index, const JobFile &file,
                  const fs::path &source) {
-  expectObject(n);
   checkJobFields(n, kJobFields);
   BatchJob job;
   job.index = index;

@@ -64,15 +64,12 @@ void checkCommon(const Node &o);
 // Calls check(element, index) for each element of the root array `key`, which must hold objects
 // (each with checkCommon's properties).
 template <class Check> void forEachObject(const Node &root, std::string_view key, Check check) {
-  const Node array = member(root, key);
-  if (!array) return;
-  expectArray(array);
-  for (std::size_t i = 0; i < array->size(); ++i) {
-    const Node e = element(array, i);
-    expectObject(e);
-    checkCommon(e);
-    check(e, i);
-  }
+  if (const Node array = member(root, key))
+    forEachElement(array, [&](const Node &e, std::size_t i) {
+      expectObject(e);
+      checkCommon(e);
+      check(e, i);
+    });
 }
 
 } // namespace sl::gltf

@@ -106,6 +106,17 @@ std::optional<Frame> nodeFrame(const glm::dmat4 &world) {
   return Frame{position, *forward, *up};
 }
 
+// The frame of the node that places a camera or light (`what` `index`); nullopt, with a warning,
+// when its matrix is degenerate.
+std::optional<Frame> placingFrame(Converter &cv, const glm::dmat4 &world, int nodeIndex,
+                                  std::string_view what, int index) {
+  std::optional<Frame> frame = nodeFrame(world);
+  if (!frame)
+    cv.warn(fmt::format("nodes[{}]: {} {} skipped: the node's matrix is degenerate", nodeIndex,
+                        what, index));
+  return frame;
+}
+
 // glTF gives a spot light's falloff from the inner to the outer cone (KHR_lights_punctual:
 // (cos θ − cos outer)/(cos inner − cos outer), clamped, squared); shadelab has cos^e. e is chosen
 // so the two agree halfway between the cones; 0 (a hard edge) when they coincide.
@@ -197,12 +208,8 @@ void importLight(Converter &cv, int nodeIndex, const glm::dmat4 &world) {
   if (!ext || !ext->IsObject() || !ext->Has("light")) return;
   const int index = ext->Get("light").GetNumberAsInt();
   const tinygltf::Light &l = cv.model.lights.at(std::size_t(index));
-  const std::optional<Frame> frame = nodeFrame(world);
-  if (!frame) {
-    cv.warn(fmt::format("nodes[{}]: light {} skipped: the node's matrix is degenerate", nodeIndex,
-                        index));
-    return;
-  }
+  const std::optional<Frame> frame = placingFrame(cv, world, nodeIndex, "light", index);
+  if (!frame) return;
   Light light;
   light.name = l.name.empty() ? fmt::format("light {}", index) : l.name;
   glm::dvec3 colour(1.0);
@@ -233,12 +240,8 @@ void importLight(Converter &cv, int nodeIndex, const glm::dmat4 &world) {
 void importCamera(Converter &cv, int nodeIndex, const glm::dmat4 &world) {
   const int index = cv.model.nodes[std::size_t(nodeIndex)].camera;
   const tinygltf::Camera &c = cv.model.cameras.at(std::size_t(index));
-  const std::optional<Frame> frame = nodeFrame(world);
-  if (!frame) {
-    cv.warn(fmt::format("nodes[{}]: camera {} skipped: the node's matrix is degenerate", nodeIndex,
-                        index));
-    return;
-  }
+  const std::optional<Frame> frame = placingFrame(cv, world, nodeIndex, "camera", index);
+  if (!frame) return;
   Camera camera;
   camera.position = frame->position;
   camera.target = frame->position + frame->forward;

@@ -45,17 +45,14 @@ void checkExtensionLists(const Node &root) {
   for (std::string_view key : {"extensionsUsed", "extensionsRequired"}) {
     const Node list = member(root, key);
     if (!list) continue;
-    expectArray(list);
-    for (std::size_t i = 0; i < list->size(); ++i) {
-      const Node e = element(list, i);
-      readString(e);
-      const std::string &name = e->get_ref<const std::string &>();
+    forEachElement(list, [&](const Node &e, std::size_t) {
+      const std::string name = readString(e);
       if (key == "extensionsRequired" &&
           std::find(std::begin(kSupportedExtensions), std::end(kSupportedExtensions), name) ==
               std::end(kSupportedExtensions))
         failAt(e, fmt::format("the file requires extension {}, which is not supported",
                               nameForMessage(name)));
-    }
+    });
   }
 }
 

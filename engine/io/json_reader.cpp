@@ -124,6 +124,7 @@ template <class Json> void expectArray(const BasicJsonNode<Json> &n) {
 }
 
 void checkFields(const JsonNode &object, FieldNames allowed, const FieldCheck &check) {
+  expectObject(object);
   auto contains = [](FieldNames set, std::string_view key) {
     return std::find(set.begin(), set.end(), key) != set.end();
   };

@@ -100,6 +100,13 @@ void forEachMember(const BasicJsonNode<Json> &object, Visit visit) {
 template <class Json> void expectObject(const BasicJsonNode<Json> &n);
 template <class Json> void expectArray(const BasicJsonNode<Json> &n);
 
+// Calls visit(node, index) for each element of `array`, which must be an array.
+template <class Json, class Visit>
+void forEachElement(const BasicJsonNode<Json> &array, Visit visit) {
+  expectArray(array);
+  for (std::size_t i = 0; i < array->size(); ++i) visit(element(array, i), i);
+}
+
 // ---- the fields of an object -------------------------------------------------------------------
 
 using FieldNames = std::span<const std::string_view>;
@@ -118,7 +125,7 @@ struct FieldCheck {
   UnknownField unknown = UnknownField::HintOrList;
 };
 
-// Every key of `object` must be in `allowed`.
+// `object` must be an object whose every key is in `allowed`.
 void checkFields(const JsonNode &object, FieldNames allowed, const FieldCheck &check = {});
 
 // ---- values ------------------------------------------------------------------------------------

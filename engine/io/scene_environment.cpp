@@ -18,7 +18,6 @@ constexpr std::string_view kCubeEnvironmentFields[] = {"type", "faces", "intensi
 TextureImage readCubeFaces(const JsonNode &env, const std::filesystem::path &dir, bool colour) {
   const JsonNode faces = member(env, "faces");
   if (!faces) failAt(faces, "missing; an object naming the six face files px, nx, py, ny, pz, nz");
-  expectObject(faces);
   checkFields(faces, kCubeFaceNames);
   std::array<TextureImage, 6> images;
   std::array<std::filesystem::path, 6> paths;

@@ -1,5 +1,7 @@
 #include "io/scene_lights.h"
 
+#include <utility>
+
 #include "io/scene_values.h"
 #include "shading/shadow_views.h"
 
@@ -22,17 +24,16 @@ constexpr std::string_view kSpotLightFields[] = {"name",     "type",     "ambien
 constexpr std::string_view kShadowFields[] = {"resolution", "bias", "slope_bias", "pcf",
                                               "normal_offset"};
 
+// Each type's fields.
+constexpr std::pair<LightType, FieldNames> kLightTypeFields[] = {
+    {LightType::Ambient, kAmbientLightFields},
+    {LightType::Directional, kDirectionalLightFields},
+    {LightType::Point, kPointLightFields},
+    {LightType::Spot, kSpotLightFields}};
+
 FieldNames lightFields(LightType type) {
-  switch (type) {
-  case LightType::Ambient:
-    return kAmbientLightFields;
-  case LightType::Directional:
-    return kDirectionalLightFields;
-  case LightType::Point:
-    return kPointLightFields;
-  case LightType::Spot:
-    return kSpotLightFields;
-  }
+  for (const auto &[t, fields] : kLightTypeFields)
+    if (t == type) return fields;
   return {};
 }
 

@@ -46,7 +46,6 @@ void checkViewDirection(const JsonNode &n, const Camera &camera) {
 }
 
 Camera readCamera(const JsonNode &n) {
-  expectObject(n);
   checkFields(n, kCameraFields);
   Camera camera;
   if (const JsonNode f = member(n, "position")) camera.position = readVec3(f);
@@ -70,7 +69,6 @@ Camera readCamera(const JsonNode &n) {
 }
 
 Output readOutput(const JsonNode &n) {
-  expectObject(n);
   checkFields(n, kOutputFields);
   Output output;
   if (const JsonNode f = member(n, "width")) output.width = readIntegerIn(f, 1, kMaxImageExtent);

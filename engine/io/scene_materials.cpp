@@ -142,7 +142,6 @@ void readSampling(const JsonNode &n, TextureRef &t) {
 }
 
 TextureRef readTexture(const JsonNode &n, SceneLoading &in) {
-  expectObject(n);
   checkFields(n, kTextureFields);
   const std::string_view source = textureSource(n);
   bool colour = true;
@@ -157,7 +156,6 @@ TextureRef readTexture(const JsonNode &n, SceneLoading &in) {
 }
 
 Mapping readMapping(const JsonNode &n) {
-  expectObject(n);
   checkFields(n, kMappingFields);
   Mapping m;
   if (const JsonNode f = member(n, "proxy")) m.proxy = readEnum(f, kProxies, "proxy");
@@ -189,7 +187,6 @@ float readUnit(const JsonNode &f) {
 }
 
 void readRefraction(const JsonNode &f, Material &m) {
-  expectObject(f);
   checkFields(f, kRefractFields);
   m.refractAmount = 1.0f;
   if (const JsonNode a = member(f, "amount")) m.refractAmount = readUnit(a);
@@ -202,7 +199,6 @@ void readRefraction(const JsonNode &f, Material &m) {
 } // namespace
 
 Material readMaterial(const JsonNode &n, std::string name, SceneLoading &in) {
-  expectObject(n);
   checkFields(n, kMaterialFields);
   Material m;
   m.name = std::move(name);

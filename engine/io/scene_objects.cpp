@@ -1,6 +1,7 @@
 #include "io/scene_objects.h"
 
 #include <cmath>
+#include <utility>
 
 #include "core/log.h"
 #include "core/text.h"
@@ -54,24 +55,16 @@ std::uint64_t triangleCount(const MeshDesc &m) {
   return 0;
 }
 
+// Each type's fields; Triangles is not a type a scene file names ("gltf" is read separately).
+constexpr std::pair<MeshType, FieldNames> kMeshTypeFields[] = {
+    {MeshType::Sphere, kSphereFields},     {MeshType::Icosphere, kIcosphereFields},
+    {MeshType::Plane, kPlaneFields},       {MeshType::Cube, kCubeFields},
+    {MeshType::Cylinder, kCylinderFields}, {MeshType::Cone, kCylinderFields},
+    {MeshType::Torus, kTorusFields}};
+
 FieldNames meshFields(MeshType type) {
-  switch (type) {
-  case MeshType::Sphere:
-    return kSphereFields;
-  case MeshType::Icosphere:
-    return kIcosphereFields;
-  case MeshType::Plane:
-    return kPlaneFields;
-  case MeshType::Cube:
-    return kCubeFields;
-  case MeshType::Cylinder:
-  case MeshType::Cone:
-    return kCylinderFields;
-  case MeshType::Torus:
-    return kTorusFields;
-  case MeshType::Triangles: // not a type a scene file names ("gltf" is read separately)
-    return {};
-  }
+  for (const auto &[t, fields] : kMeshTypeFields)
+    if (t == type) return fields;
   return {};
 }
 
@@ -201,7 +194,6 @@ void readGltfObject(const JsonNode &n, const JsonNode &mesh, SceneLoading &in,
 } // namespace
 
 void readObject(const JsonNode &n, SceneLoading &in, MaterialIndex &index) {
-  expectObject(n);
   checkFields(n, kObjectFields);
   const JsonNode mesh = member(n, "mesh");
   if (!mesh) failAt(mesh, "missing; every object needs a mesh");

@@ -91,13 +91,9 @@ bool sameTransform(const Transform &a, const Transform &b) {
 // ------------------------------------------------------------------------------------
 
 Json cameraJson(const Camera &c) {
-  Json j = Json::object();
-  j["position"] = vec(c.position);
-  j["target"] = vec(c.target);
-  j["up"] = vec(c.up);
-  j["fov_y"] = number(c.fovYDegrees);
-  j["near"] = number(c.nearPlane);
-  j["far"] = number(c.farPlane);
+  Json j = {
+      {"position", vec(c.position)},    {"target", vec(c.target)},     {"up", vec(c.up)},
+      {"fov_y", number(c.fovYDegrees)}, {"near", number(c.nearPlane)}, {"far", number(c.farPlane)}};
   if (c.orthographic) j["orthographic"] = true;
   if (c.orthographic || c.orthoHeight != Camera{}.orthoHeight) j["height"] = number(c.orthoHeight);
   return j;
@@ -437,14 +433,10 @@ Json Writer::textureJson(const Material &m) {
 }
 
 Json mappingJson(const Mapping &m) {
-  Json j = Json::object();
-  j["proxy"] = toString(m.proxy);
-  j["method"] = toString(m.method);
-  j["center"] = vec(m.center);
-  j["axis"] = direction(m.axis);
-  j["radius"] = number(m.radius);
-  j["height"] = number(m.height);
-  j["size"] = vec(m.size);
+  Json j = {{"proxy", toString(m.proxy)}, {"method", toString(m.method)},
+            {"center", vec(m.center)},    {"axis", direction(m.axis)},
+            {"radius", number(m.radius)}, {"height", number(m.height)},
+            {"size", vec(m.size)}};
   if (m.perFragment) j["per_fragment"] = true;
   return j;
 }

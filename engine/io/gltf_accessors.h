@@ -1,6 +1,7 @@
 #pragma once
 // Reading glTF accessors from tinygltf's model, every byte range checked (the schema check
 // guarantees the indices; the ranges are checked here, against the buffers tinygltf loaded).
+#include <cstdint>
 #include <string>
 #include <vector>
 

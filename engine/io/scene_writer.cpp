@@ -248,8 +248,8 @@ std::string Writer::sectionName(std::uint32_t material) const {
   return s_.materials[material].name;
 }
 
-// Follows the loader (scene_loader.cpp: readMaterials, readObjectMaterial, appendModel) through
-// the file a plan would write.
+// Follows the loader (scene_materials.cpp: readMaterials; scene_objects.cpp: readObjectMaterial;
+// gltf_scene.cpp: appendModel) through the file a plan would write.
 Writer::Emulated Writer::emulate(const Plan &plan) const {
   Emulated out;
   out.objectOf.assign(s_.objects.size(), kUnknown);

@@ -1,30 +1,21 @@
 // The glTF importer's geometry (docs/gltf.md): small glTF files built in memory, with base64
 // data-URI buffers, for each rule — winding of strips and fans, index types, sparse accessors,
 // normalized texcoords, strides, flat normals, node matrices and the hierarchy.
+#include "io/gltf_import.h"
+
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <functional>
-#include <numbers>
 #include <set>
 
-#include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
 
 #include "gltf_test_support.h"
-#include "io/gltf_import.h"
-#include "io/scene_loader.h"
 
 namespace sl {
 namespace {
 
 using namespace gltf_test;
-namespace fs = std::filesystem;
-using Json = nlohmann::json;
 
 // ---- triangulation -----------------------------------------------------------------------------
 

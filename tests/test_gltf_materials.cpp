@@ -1,30 +1,19 @@
 // The glTF importer's materials, textures, lights and cameras (docs/gltf.md): metallic-roughness
 // onto Phong, samplers and KHR_texture_transform, images decoded once, KHR_lights_punctual and
 // both camera projections, from small files built in memory.
+#include "io/gltf_import.h"
+
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <functional>
 #include <numbers>
-#include <set>
-
-#include <fmt/format.h>
-#include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
 
 #include "gltf_test_support.h"
-#include "io/gltf_import.h"
-#include "io/scene_loader.h"
 
 namespace sl {
 namespace {
 
 using namespace gltf_test;
-namespace fs = std::filesystem;
-using Json = nlohmann::json;
 
 // ---- materials, lights, cameras ----------------------------------------------------------------
 

@@ -1,21 +1,21 @@
 // The glTF importer on the public test models in ../shared/data/gltf, whose expected values come
 // from their JSON and READMEs, and on the inputs the fuzz targets once crashed on.
+#include "io/gltf_import.h"
+
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <numbers>
 #include <set>
 
 #include <fmt/format.h>
-#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include "gltf_test_support.h"
-#include "io/gltf_import.h"
 #include "io/scene_loader.h"
 
 namespace sl {
@@ -23,7 +23,6 @@ namespace {
 
 using namespace gltf_test;
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
 
 // ---- the public test models --------------------------------------------------------------------
 

@@ -1,29 +1,19 @@
 // The glTF importer's errors (docs/gltf.md): wrong types, indices and byte ranges, the GLB
 // container, limits and missing files. Every error must be one line that names the file.
+#include "io/gltf_import.h"
+
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-#include <cstring>
+#include <filesystem>
 #include <fstream>
-#include <functional>
-#include <numbers>
-#include <set>
-
-#include <fmt/format.h>
-#include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
 
 #include "gltf_test_support.h"
-#include "io/gltf_import.h"
-#include "io/scene_loader.h"
 
 namespace sl {
 namespace {
 
 using namespace gltf_test;
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
 
 // ---- errors in the data ------------------------------------------------------------------------
 

@@ -265,7 +265,7 @@ TEST_F(GpuTest, GltfTexturedBoxRendersInEveryPipelineLikeTheReference) {
 // finite, and with its triangles in view — the framing camera puts the whole model in the
 // image, so a model with triangles covers a good part of it; models with only points or lines
 // (skipped with a warning) cover nothing. Files that do not import are the malformed ones,
-// tested for their errors in tests/test_gltf.cpp.
+// tested for their errors in tests/test_gltf_schema.cpp and test_gltf_models.cpp.
 TEST_F(GpuTest, EveryValidGltfModelRendersWithItsTrianglesInView) {
   if (!fs::exists(gltfData())) GTEST_SKIP() << "no shared data folder: " << gltfData();
   int rendered = 0;

@@ -43,7 +43,7 @@ const int kLightTexelDiffuse = 3;
 const int kLightTexelSpecular = 4;
 const int kLightTexelShadow = 5;
 
-// Shadow maps (shadow.glsl, engine/render/shadow_views.h). Every view is one layer of one depth
+// Shadow maps (shadow.glsl, engine/shading/shadow_views.h). Every view is one layer of one depth
 // array image: a directional light or a spot light of cutoff ≤ kMaxSpotShadowCutoff takes one
 // view, a point light (or a wider spot) six, the faces of a cube (+x, −x, +y, −y, +z, −z).
 const uint kMaxShadowViews = 24u;

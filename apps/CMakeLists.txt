@@ -15,3 +15,5 @@ target_include_directories(shadelab PRIVATE ${PROJECT_SOURCE_DIR})
 # `shadelab view` watches the shaders it was built from for hot reload (docs/viewer.md).
 target_compile_definitions(shadelab PRIVATE
   SHADELAB_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+# The version is written once, in the top-level project() call.
+target_compile_definitions(shadelab PRIVATE SHADELAB_VERSION="${PROJECT_VERSION}")

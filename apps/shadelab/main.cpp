@@ -53,7 +53,7 @@ int main(int argc, char **argv) {
       "shadelab: classic lighting, materials and shading (flat, Gouraud, Phong) on Vulkan"};
   app.require_subcommand(1);
   app.fallthrough(); // subcommands inherit it: `shadelab render ... -v` works too
-  app.set_version_flag("--version", "shadelab 0.1.0");
+  app.set_version_flag("--version", "shadelab " SHADELAB_VERSION); // CMakeLists.txt project()
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "print what happens (device, pipelines, timings)");
   app.failure_message([](const CLI::App *, const CLI::Error &e) {

@@ -75,7 +75,7 @@ shadelab_layer(io
   LAYERS shading LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS TinyGLTF::TinyGLTF)
 
 # The CPU reference renderers: the exact ray caster and the rasteriser the GPU tests compare with.
-shadelab_layer(reference SOURCES raster_reference.cpp exact_reference.cpp
+shadelab_layer(reference SOURCES raster_reference.cpp exact_reference.cpp nearest_surface.cpp
                LAYERS shading LIBS Threads::Threads)
 
 # ---- the GPU ---------------------------------------------------------------------------------------

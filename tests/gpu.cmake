@@ -48,7 +48,8 @@ shadelab_test(test_hard_cases LIBS shadelab_check shadelab_io
           ${CMAKE_CURRENT_LIST_DIR}/test_hard_analytic.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_hard_detector.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_hard_load_errors.cpp
-          ${CMAKE_CURRENT_LIST_DIR}/test_hard_random_scenes.cpp)
+          ${CMAKE_CURRENT_LIST_DIR}/test_hard_random_scenes.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_check_shipped.cpp)
 add_dependencies(test_hard_cases shadelab_shaders shadelab)
 target_compile_definitions(test_hard_cases PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 

@@ -161,5 +161,32 @@ TEST(AnalyticBound, UsesTheShaderClampsAndTheDistanceToTheObjects) {
   EXPECT_TRUE(std::isinf(analyticBound(s).r));
 }
 
+// The sky is drawn behind the objects and mixed in by reflection and refraction: a scene lit by
+// an ambient light alone, whose sky is brighter than any lit surface, must bound the sky's
+// brightest colour (mix(c, sky, k) ≤ max(c, sky)), and no more than that and the lights.
+TEST(AnalyticBound, IncludesTheBrightestSkyColour) {
+  Scene s;
+  Material m;
+  m.ambient = glm::vec3(0.7f, 0.5f, 0.4f);
+  s.materials = {m};
+  s.objects = {Object{}};
+  Light ambient;
+  ambient.type = LightType::Ambient;
+  ambient.ambient = glm::vec3(0.2f);
+  s.lights = {ambient};
+  const glm::vec3 lit(0.14f, 0.1f, 0.08f); // ka·Ia
+  EXPECT_NEAR(analyticBound(s).r, lit.r, 1e-4);
+  s.environment.enabled = true;
+  s.environment.zenith = {0.2f, 0.4f, 0.95f};
+  s.environment.horizon = {0.9f, 0.3f, 0.05f};
+  s.environment.ground = {0.1f, 0.8f, 0.0f};
+  const glm::vec3 b = analyticBound(s);
+  EXPECT_NEAR(b.r, 0.9f, 1e-4);  // the horizon
+  EXPECT_NEAR(b.g, 0.8f, 1e-4);  // the ground
+  EXPECT_NEAR(b.b, 0.95f, 1e-4); // the zenith
+  s.environment.zenith = s.environment.horizon = s.environment.ground = glm::vec3(0.01f);
+  EXPECT_NEAR(analyticBound(s).r, lit.r, 1e-4) << "a dim sky changes nothing";
+}
+
 } // namespace
 } // namespace sl::test

@@ -135,9 +135,16 @@ std::vector<bool> caseMask(const Scene &scene, const ImageF &ref, const CheckOpt
 // Compares where both images are covered, away from coverage changes in either (sub-pixel
 // differences between the rasterisers) and the case's masks.
 void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &ref,
-                          const CheckOptions &o, MethodCheck &m) {
+                          const std::vector<std::uint8_t> *shadowBand, const CheckOptions &o,
+                          MethodCheck &m) {
   m.compared = true;
-  const std::vector<bool> masked = caseMask(scene, ref, o);
+  std::vector<bool> masked = caseMask(scene, ref, o);
+  if (shadowBand && shadowBand->size() == masked.size())
+    for (std::size_t i = 0; i < masked.size(); ++i)
+      if ((*shadowBand)[i] && !masked[i]) {
+        masked[i] = true;
+        ++m.shadowBandPixels;
+      }
   const PixelSelection selection = selectPixels(gpu, ref,
                                                 {.mask = CompareMask::BothCovered,
                                                  .edges = EdgeMargin::AroundEither,
@@ -171,7 +178,8 @@ void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &r
 } // namespace
 
 MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &gpu,
-                       const ImageF *ref, const glm::vec3 &bound, const CheckOptions &o) {
+                       const ImageF *ref, const glm::vec3 &bound, const CheckOptions &o,
+                       const std::vector<std::uint8_t> *shadowBand) {
   MethodCheck m;
   m.method = method;
   m.bound = bound;
@@ -195,7 +203,7 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
       m.notExact += !exact;
     }
   if (largest) m.maxValue = largest->error;
-  if (ref) compareWithReference(scene, gpu, *ref, o, m);
+  if (ref) compareWithReference(scene, gpu, *ref, shadowBand, o, m);
   // The pixel to look at (MethodCheck::worst).
   if (m.scan.firstNonFinite) {
     const glm::uvec2 q = *m.scan.firstNonFinite;
@@ -278,8 +286,33 @@ FloatScan scanImage(const ImageF &image) {
   return s;
 }
 
+namespace {
+
+// The largest value per channel an image holds as the GPU samples it (8-bit images: 1).
+glm::dvec3 largestTexel(const TextureImage &image) {
+  if (image.encoding != TextureImage::Encoding::Float32) return glm::dvec3(1.0);
+  glm::dvec3 texel(0.0);
+  for (std::size_t t = 0; t + 3 < image.floats.size(); t += 4)
+    texel = glm::max(texel, glm::dvec3(image.floats[t], image.floats[t + 1], image.floats[t + 2]));
+  return texel;
+}
+
+// The most the environment sends from any direction: the sky mixes linearly between its three
+// colours, an image is scaled by its intensity.
+glm::dvec3 environmentMax(const Scene &scene) {
+  const Environment &e = scene.environment;
+  if (!e.enabled) return glm::dvec3(0.0);
+  if (e.type == EnvironmentType::Image)
+    return largestTexel(scene.images.at(e.image)) * double(e.intensity);
+  return glm::max(glm::dvec3(e.zenith), glm::max(glm::dvec3(e.horizon), glm::dvec3(e.ground)));
+}
+
+} // namespace
+
 glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes) {
-  glm::dvec3 bound(0.0);
+  // The sky behind the objects, and what a reflecting or refracting material mixes in:
+  // mix(c, sky, k) never exceeds the larger of the two.
+  glm::dvec3 bound = environmentMax(scene);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object &object = scene.objects[i];
     const Material &m = scene.materials.at(object.material);
@@ -291,13 +324,7 @@ glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes) {
     // A texture scales ka and kd by at most its largest texel (1 for 8-bit images).
     glm::dvec3 texel(1.0);
     if (m.texture) {
-      const TextureImage &image = scene.images.at(m.texture->image);
-      if (image.encoding == TextureImage::Encoding::Float32) {
-        texel = glm::dvec3(0.0);
-        for (std::size_t t = 0; t + 3 < image.floats.size(); t += 4)
-          texel = glm::max(texel,
-                           glm::dvec3(image.floats[t], image.floats[t + 1], image.floats[t + 2]));
-      }
+      texel = largestTexel(scene.images.at(m.texture->image));
       if (m.texture->border == BorderColor::OpaqueWhite) texel = glm::max(texel, glm::dvec3(1.0));
     }
     glm::dvec3 sum = glm::dvec3(m.emissive);
@@ -339,12 +366,16 @@ CheckResult checkScene(GpuSession &session, const Scene &original, const CheckOp
     renderFrame(session.renderer, session.scene, scene, session.target,
                 {.shading = method, .naive = o.naive});
     ImageF gpu = readbackImage(session.target);
-    ImageF ref;
-    if (compare) ref = renderRasterReference(scene, {.shading = method});
-    MethodCheck m = checkImage(scene, method, gpu, compare ? &ref : nullptr, bound, o);
+    RasterReferenceResult ref;
+    if (compare) ref = rasterReference(scene, {.shading = method, .shadowBand = true});
+    // Shadows cast onto or by meshes from files are not traced: such a reference is unshadowed.
+    const bool comparable = compare && ref.shadowsTraced;
+    MethodCheck m = checkImage(scene, method, gpu, comparable ? &ref.image : nullptr, bound, o,
+                               &ref.shadowBand);
+    if (compare && !comparable) m.notCompared = "shadows on meshes from files are not traced";
     if (o.keepImages) {
       m.gpu = std::move(gpu);
-      m.reference = std::move(ref);
+      m.reference = std::move(ref.image);
     }
     result.methods.push_back(std::move(m));
   }
@@ -358,11 +389,11 @@ std::string describe(const MethodCheck &m, const CheckOptions &o) {
   if (o.exactValue) line += fmt::format(" not-exact {}", m.notExact);
   if (m.compared)
     line += fmt::format("; max err {:.3g} (raw {:.3g}) p99.9 {:.3g}, {} of {} above {:g} ({} "
-                        "masked, coverage diff {})",
+                        "masked, {} in the shadow band, coverage diff {})",
                         m.maxError, m.rawMaxError, m.p999Error, m.aboveTolerance, m.comparedPixels,
-                        o.tolerance, m.maskedPixels, m.coverageDiff);
+                        o.tolerance, m.maskedPixels, m.shadowBandPixels, m.coverageDiff);
   else
-    line += "; not compared";
+    line += m.notCompared.empty() ? "; not compared" : "; not compared: " + m.notCompared;
   if (m.worst)
     line += fmt::format("; worst ({},{}) gpu {}", m.worst->pixel.x, m.worst->pixel.y,
                         formatVec(m.worst->gpu)) +

@@ -7,8 +7,13 @@
 //   - no negative value in a covered pixel (the sentinel marks uncovered ones, so the background
 //     never counts);
 //   - nothing above the analytic bound Σ_lights ka·Ia + (kd·Id + ks·Is)·f_max (analyticBound);
-//   - agreement with the CPU reference (renderRasterReference, the same lighting header at the
-//     same places) under the case's tolerance, away from coverage edges and the case's masks.
+//   - agreement with the CPU reference (rasterReference, the same lighting header at the
+//     same places) under the case's tolerance, away from coverage edges, the case's masks and
+//     the shadow band: where a light's shadow-map lookup (its bias, normal offset and PCF kernel)
+//     reaches across a shadow edge, or the mesh faces the light where its analytic surface does
+//     not, the map and the reference's shadow rays may disagree (raster_reference.h). Flat and
+//     Gouraud evaluate shadows per face and per vertex, so there a whole triangle is masked when
+//     one of its points is in the band.
 // The error of a pixel is max over r, g, b of max(0, |gpu − ref| − s·Δ) / max(1, |ref|): absolute
 // for values up to 1, relative above (HDR scenes), after a shift allowance s·Δ, where Δ is the
 // largest difference between the reference pixel and a covered neighbour and s = 1/64 pixel:
@@ -88,7 +93,9 @@ struct MethodCheck {
   std::size_t aboveBound = 0; // covered pixels with a channel above the bound
   std::size_t notExact = 0;   // covered pixels differing from CheckOptions::exactValue
   bool compared = false;      // whether the reference comparison ran
+  std::string notCompared;    // why not, where CheckOptions::compare asked for it
   std::size_t comparedPixels = 0, maskedPixels = 0, coverageDiff = 0, aboveTolerance = 0;
+  std::size_t shadowBandPixels = 0;        // of maskedPixels: in the shadow band (top of this file)
   float maxError = 0.0f, p999Error = 0.0f; // after the shift allowance (top of this file)
   float rawMaxError = 0.0f;                // without it, for information
   // The pixel to look at: the first non-finite one, else the most negative, else the most over
@@ -130,15 +137,18 @@ FloatScan scanImage(const ImageF &image);
 // Every rule at the top of this file applied to a rendered image `gpu` (background = the
 // sentinel) against `bound` and, when given, the reference `ref`: what checkScene does per
 // pipeline once it has the images. Each rule adds its own line to MethodCheck::failures.
+// `shadowBand` (per pixel, 1 = masked) is the reference's (RasterReferenceResult::shadowBand).
 MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &gpu,
-                       const ImageF *ref, const glm::vec3 &bound, const CheckOptions &options);
+                       const ImageF *ref, const glm::vec3 &bound, const CheckOptions &options,
+                       const std::vector<std::uint8_t> *shadowBand = nullptr);
 
 // Σ_lights ka·Ia + (kd·Id + ks·Is·(1 + min(4e-7·α, 0.01)))·f_max, maximised over the objects'
-// materials, with a relative slack of 1e-4 and an absolute one of 1e-6 for float rounding (the
-// pow factor allows the Vulkan precision of pow, about 3.3e-7·α relative). f_max is 1 for
-// directional lights and 1/max(a + b·d + c·d², 1e-8) at d = the larger of the shader's clamp 1e-4
-// and the distance from the light to the object's world bounding box. A channel whose bound
-// overflows a float is +Inf.
+// materials and the environment's brightest radiance (the sky seen behind them and mixed in by
+// reflection and refraction; mix(c, sky, k) ≤ max(c, sky)), with a relative slack of 1e-4 and an
+// absolute one of 1e-6 for float rounding (the pow factor allows the Vulkan precision of pow,
+// about 3.3e-7·α relative). f_max is 1 for directional lights and 1/max(a + b·d + c·d², 1e-8) at d
+// = the larger of the shader's clamp 1e-4 and the distance from the light to the object's world
+// bounding box. A channel whose bound overflows a float is +Inf.
 glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes = nullptr);
 
 // The scene as checkScene renders it: the background replaced by the sentinel, one sample per

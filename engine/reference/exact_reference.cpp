@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "reference/nearest_surface.h"
 #include "scene/transform.h"
 #include "shading/lighting.h"
 #include "shading/pack.h"
@@ -37,16 +38,18 @@ struct Hit {
   dvec3 normal{0.0};    // outward, not unit
   bool anySide = false; // shadow rays: a surface blocks light from either side, as the GPU's
                         // shadow pass draws both faces
+  double tMin = 0.0;    // shadow rays: hits nearer than this are the surface the ray leaves
 };
 
-// Keeps (t, normal) when it is in [0, tMax], nearer than `hit`, and seen from outside: the ray
+// Keeps (t, normal) when it is in [tMin, tMax], nearer than `hit`, and seen from outside: the ray
 // enters the surface there (dot(direction, outward normal) < 0). Back faces are culled on the GPU,
 // so a surface point seen from inside is never visible, even in front of every other hit.
 // The sign of dot(direction, normal) does not change under an affine map (the normal maps with
 // the inverse-transpose), so it is tested in object space.
 void consider(double t, const dvec3 &normal, const Ray &ray, double tMax, Hit &hit) {
-  if (t >= 0.0 && t <= tMax && t < hit.t && (hit.anySide || glm::dot(ray.direction, normal) < 0.0))
-    hit = {t, normal, hit.anySide};
+  if (t >= hit.tMin && t <= tMax && t < hit.t &&
+      (hit.anySide || glm::dot(ray.direction, normal) < 0.0))
+    hit = {t, normal, hit.anySide, hit.tMin};
 }
 
 // Real roots of a·t² + 2b·t + c = 0, ascending, given disc = b² − a·c (callers that can compute
@@ -297,6 +300,7 @@ void hitTorus(double ring, double tube, const Ray &ray, double tMax, Hit &hit) {
 // One object, ready to intersect: its world-to-object transform and its analytic shape.
 struct ExactObject {
   glm::dmat4 worldToObject;
+  glm::dmat4 objectToWorld;
   glm::dmat3 normalMat; // inverse-transpose of the model's upper 3×3: object -> world normals
   gpud::GpuMaterial material;
   MeshDesc mesh;
@@ -305,7 +309,7 @@ struct ExactObject {
 ExactObject prepareObject(const Scene &scene, const Object &object) {
   // The GPU gets the float model matrix; the exact reference takes those very values.
   const glm::dmat4 model(modelMatrix(object.transform));
-  return {glm::inverse(model), glm::transpose(glm::inverse(glm::dmat3(model))),
+  return {glm::inverse(model), model, glm::transpose(glm::inverse(glm::dmat3(model))),
           toDouble(packMaterial(scene.materials.at(object.material))), object.mesh};
 }
 
@@ -324,6 +328,8 @@ void intersect(const MeshDesc &mesh, const Ray &ray, double tMax, Hit &hit) {
     return hitCone(mesh.radius, mesh.height, ray, tMax, hit);
   case MeshType::Torus:
     return hitTorus(mesh.radius, mesh.tube, ray, tMax, hit);
+  case MeshType::Triangles: // refused by exactReferenceSupports and makeMeshShadowRays
+    return;
   }
 }
 
@@ -340,6 +346,9 @@ struct ShadowRays final : ShadowOracle {
     return blocked(p, n, l, d) ? 0.0 : 1.0;
   }
 
+  // The ray starts off p's surface by eps, on the side l leaves by, and ignores hits within 2·eps
+  // of its start: the surface it leaves, and any other that touches p (the bottom edge of a box
+  // standing on a floor lies on the floor, which would otherwise shadow it).
   bool blocked(dvec3 p, dvec3 n, dvec3 l, double d) const {
     const double eps = 1e-7 * (1.0 + glm::length(p));
     const dvec3 origin = p + n * (glm::dot(n, l) >= 0.0 ? eps : -eps);
@@ -349,70 +358,139 @@ struct ShadowRays final : ShadowOracle {
                       dvec3(obj.worldToObject * glm::dvec4(l, 0.0))};
       Hit hit;
       hit.anySide = true;
+      hit.tMin = 2.0 * eps;
       intersect(obj.mesh, local, tMax, hit);
       if (hit.t < tMax) return true;
     }
     return false;
   }
+
+  // The unit direction from q to light `index` and its distance d (directional: d = 0).
+  dvec3 toLight(std::uint32_t index, dvec3 q, double &d) const {
+    const gpud::GpuLight &light = frame.lights[index];
+    const std::uint32_t firstDirectional = frame.lightCounts.x;
+    if (index >= firstDirectional && index < firstDirectional + frame.lightCounts.y) {
+      d = 0.0;
+      return -dvec3(light.direction);
+    }
+    const dvec3 v = dvec3(light.position) - q;
+    d = glm::length(v);
+    return v / std::max(d, 1e-300);
+  }
+
+  // The nearest point of object k's analytic surface to world point p, on the face the mesh's
+  // world normal n there says (nearest_surface.h), and the surface's world normal.
+  SurfacePoint onSurface(std::uint32_t k, dvec3 p, dvec3 n) const {
+    const ExactObject &obj = objects[k];
+    // Normals map to world space by the inverse-transpose, so back by the transpose.
+    const dvec3 hint = glm::transpose(glm::dmat3(obj.objectToWorld)) * n;
+    const SurfacePoint s =
+        nearestSurfacePoint(obj.mesh, dvec3(obj.worldToObject * glm::dvec4(p, 1.0)), hint);
+    return {dvec3(obj.objectToWorld * glm::dvec4(s.point, 1.0)),
+            glm::normalize(obj.normalMat * s.normal)};
+  }
 };
 
-// Whether p, on a surface with unit normal n, lies within `texels` shadow-map texels of a shadow
-// edge of some shadowed light: the shadow rays from p and from the four points one band away in
-// the light's map plane (moved back along l onto p's tangent plane) disagree.
+// How far, in texels, the GPU's shadow edge may lie from the shadow rays' one at a receiver with
+// cos θ = n·l (shadow.glsl): the kernel's reach (r + 1 texels: (2r + 1)² bilinear taps), the
+// normal offset's move of the test point ((r + 1)·sin θ·offset), and the depth bias (constant
+// plus slope-scaled), which moves an edge along the receiver by at most itself (the ray from a
+// receiver point to its occluder is no shorter than its distance to where they touch), plus one
+// texel for the rasterisation of the map.
+double gpuReachTexels(const gpu::GpuShadowView &v, double cosTheta) {
+  const double r = gpu::shadowViewPcfRadius(v);
+  const double c = std::clamp(cosTheta, 1e-3, 1.0), sine = std::sqrt(1.0 - c * c);
+  const double tangent = std::min(sine / c, 10.0);
+  return (r + 1.0) * (1.0 + sine * gpu::shadowViewNormalOffset(v)) + gpu::shadowViewBias(v) +
+         gpu::shadowViewSlopeBias(v) * tangent * (r + 1.0) + 1.0;
+}
+
+// Whether p, on a surface with unit normal n, lies within a band of a shadow edge of some
+// shadowed light: the shadow rays from p and from the four points one band width away in the
+// light's map plane (moved back along l onto p's tangent plane) disagree. The width is `texels`
+// shadow-map texels, or with texels = 0 the GPU's own reach there (gpuReachTexels).
+// `shading` is the normal the model is evaluated with (a mesh's, which may face the light where
+// the surface does not: such a point is in the band, the terminator's).
 struct ShadowBand {
   const ShadowRays &rays;
   std::array<gpu::GpuShadowView, gpu::kMaxShadowViews> views;
   double texels;
 
-  double texelSize(std::uint32_t first, dvec3 p) const {
-    gpu::GpuShadowView v = views[first];
-    if (gpu::shadowViewIsCubeFace(v)) { // the face that holds p (shadow.glsl cubeFace)
-      const dvec3 r = p - dvec3(v.origin), a = glm::abs(r);
-      const std::uint32_t face = a.x >= a.y && a.x >= a.z ? (r.x > 0 ? 0 : 1)
-                                 : a.y >= a.z             ? (r.y > 0 ? 2 : 3)
-                                                          : (r.z > 0 ? 4 : 5);
-      v = views[first + face];
-    }
+  // The view that holds p (shadow.glsl: a cube's face by p's direction from the light).
+  const gpu::GpuShadowView &viewAt(std::uint32_t first, dvec3 p) const {
+    const gpu::GpuShadowView &v = views[first];
+    if (!gpu::shadowViewIsCubeFace(v)) return v;
+    const dvec3 r = p - dvec3(v.origin), a = glm::abs(r);
+    const std::uint32_t face = a.x >= a.y && a.x >= a.z ? (r.x > 0 ? 0 : 1)
+                               : a.y >= a.z             ? (r.y > 0 ? 2 : 3)
+                                                        : (r.z > 0 ? 4 : 5);
+    return views[first + face];
+  }
+
+  static double texelSize(const gpu::GpuShadowView &v, dvec3 p) {
     const double texel = gpu::shadowViewTexelSize(v);
     if (!gpu::shadowViewIsPerspective(v)) return texel;
     return texel * std::max(glm::dot(p - dvec3(v.origin), dvec3(v.axis)), 0.0);
   }
 
-  bool at(dvec3 p, dvec3 n) const {
+  bool at(dvec3 p, dvec3 n, dvec3 shading) const {
     const gpud::GpuFrame &f = rays.frame;
     const std::uint32_t first = f.lightCounts.x,
                         count = f.lightCounts.y + f.lightCounts.z + f.lightCounts.w;
     for (std::uint32_t i = first; i < first + count; ++i) {
-      const gpud::GpuLight &light = f.lights[i];
-      const int firstView = gpud::lightShadowView(light);
+      const int firstView = gpud::lightShadowView(f.lights[i]);
       if (firstView < 0) continue;
-      const bool directional = i < first + f.lightCounts.y;
-      auto toLight = [&](dvec3 q, double &d) {
-        if (directional) {
-          d = 0.0;
-          return -dvec3(light.direction);
-        }
-        const dvec3 v = dvec3(light.position) - q;
-        d = glm::length(v);
-        return v / std::max(d, 1e-300);
-      };
       double d;
-      const dvec3 l = toLight(p, d);
+      const dvec3 l = rays.toLight(i, p, d);
+      if (glm::dot(shading, l) <= 1e-6) continue; // unlit by it anyway: no shadow edge to see
       const double ndotl = glm::dot(n, l);
-      if (ndotl <= 1e-6) continue; // unlit by it anyway: no shadow edge to see
+      if (ndotl <= 1e-6) return true;
       const bool lit = !rays.blocked(p, n, l, d);
-      const double w = texels * texelSize(std::uint32_t(firstView), p);
+      const gpu::GpuShadowView &view = viewAt(std::uint32_t(firstView), p);
+      const double w = (texels > 0.0 ? texels : gpuReachTexels(view, ndotl)) * texelSize(view, p);
       const dvec3 t1 =
           glm::normalize(glm::cross(l, std::abs(l.y) < 0.9 ? dvec3(0, 1, 0) : dvec3(1, 0, 0)));
       const dvec3 t2 = glm::cross(l, t1);
       for (const dvec3 &t : {t1, -t1, t2, -t2}) {
         const dvec3 q = p + w * t - (w * glm::dot(t, n) / ndotl) * l;
         double dq;
-        const dvec3 lq = toLight(q, dq);
+        const dvec3 lq = rays.toLight(i, q, dq);
         if (rays.blocked(q, n, lq, dq) == lit) return true;
       }
     }
     return false;
+  }
+};
+
+// The shadow rays of points on an object's tessellated mesh: each point moved onto the object's
+// analytic surface first (nearest_surface.h).
+struct ObjectShadowRays final : ShadowOracle {
+  const ShadowRays *rays = nullptr;
+  std::uint32_t object = 0;
+  double visibility(std::uint32_t index, dvec3 p, dvec3 n, dvec3 l, double d) const override {
+    if (gpud::lightShadowView(rays->frame.lights[index]) < 0) return 1.0;
+    const SurfacePoint s = rays->onSurface(object, p, n);
+    return rays->blocked(s.point, s.normal, l, d) ? 0.0 : 1.0;
+  }
+};
+
+struct MeshShadowRaysOf final : MeshShadowRays {
+  ShadowRays rays;
+  ShadowBand band;
+  std::vector<ObjectShadowRays> perObject;
+  MeshShadowRaysOf(std::vector<ExactObject> objects, const gpud::GpuFrame &frame,
+                   const std::array<gpu::GpuShadowView, gpu::kMaxShadowViews> &views)
+      : rays(std::move(objects), frame), band{rays, views, 0.0} {
+    perObject.resize(rays.objects.size());
+    for (std::uint32_t k = 0; k < perObject.size(); ++k) {
+      perObject[k].rays = &rays;
+      perObject[k].object = k;
+    }
+  }
+  const ShadowOracle &forObject(std::uint32_t object) const override { return perObject[object]; }
+  bool inBand(std::uint32_t object, dvec3 p, dvec3 n) const override {
+    const SurfacePoint s = rays.onSurface(object, p, n);
+    return band.at(s.point, s.normal, n);
   }
 };
 
@@ -469,7 +547,7 @@ struct Renderer {
                                             -glm::normalize(world.direction));
     colour = shadingd::shadeSurface(obj.material, p, n, eye,
                                     shadingd::ShadingFrame(frame, nullptr, shadows));
-    if (inBand) *inBand = band && band->at(p, n);
+    if (inBand) *inBand = band && band->at(p, n, n);
     return true;
   }
 
@@ -558,12 +636,17 @@ ExactReferenceResult renderExactReference(const Scene &scene,
   return result;
 }
 
-std::unique_ptr<ShadowOracle> makeShadowRays(const Scene &scene) {
-  if (!shadowLayout(scene).any() || !exactReferenceSupports(scene)) return nullptr;
+std::unique_ptr<MeshShadowRays> makeMeshShadowRays(const Scene &scene) {
+  const ShadowLayout layout = shadowLayout(scene);
+  if (!layout.any()) return nullptr;
   std::vector<ExactObject> objects;
-  for (const Object &object : scene.objects) objects.push_back(prepareObject(scene, object));
+  for (const Object &object : scene.objects) {
+    if (object.mesh.type == MeshType::Triangles) return nullptr;
+    objects.push_back(prepareObject(scene, object));
+  }
   const auto frame = std::make_unique<gpud::GpuFrame>(toDouble(packFrame(scene, glm::mat4(1.0f))));
-  return std::make_unique<ShadowRays>(std::move(objects), *frame);
+  return std::make_unique<MeshShadowRaysOf>(std::move(objects), *frame,
+                                            fitShadowViews(scene, layout, worldBounds(scene)));
 }
 
 Result<void> exactReferenceSupports(const Scene &scene) {

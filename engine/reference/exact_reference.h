@@ -46,9 +46,25 @@ struct ExactReferenceResult {
 ExactReferenceResult renderExactReference(const Scene &scene,
                                           const ExactReferenceOptions &options = {});
 
-// The exact reference's shadow rays, for other CPU references (the raster reference): null when
-// no light casts shadows or the scene has surfaces the exact reference cannot intersect.
-std::unique_ptr<ShadowOracle> makeShadowRays(const Scene &scene);
+// The exact reference's shadow rays for a CPU reference that shades points of the tessellated
+// meshes the GPU draws (the raster reference). Such a point lies on a chord of its object's
+// analytic surface, inside it by up to the tessellation's sag, so it is first moved to the
+// nearest point of that surface (nearest_surface.h): a sphere does not shadow its own lit side,
+// a torus still shadows its inner ring.
+class MeshShadowRays {
+public:
+  virtual ~MeshShadowRays() = default;
+  // The shadow test for points of object `object` (ShadingFrame::shadow).
+  virtual const ShadowOracle &forObject(std::uint32_t object) const = 0;
+  // Whether the GPU's shadow maps may disagree with the rays at point p of object `object`,
+  // shaded with normal n: within the reach of a shadowed light's lookup (bias, normal offset,
+  // PCF kernel; exact_reference.cpp gpuReachTexels) of a shadow edge, or where the mesh faces the
+  // light and the surface does not (the terminator).
+  virtual bool inBand(std::uint32_t object, glm::dvec3 p, glm::dvec3 n) const = 0;
+};
+// Null when no light casts shadows or an object is a mesh from a file (no analytic surface to
+// cast against); textures do not matter.
+std::unique_ptr<MeshShadowRays> makeMeshShadowRays(const Scene &scene);
 
 // Whether the exact reference can render `scene`: analytic primitives only (no meshes from files),
 // untextured materials, and no image environment. The error names what it cannot render.

@@ -18,6 +18,7 @@
 #include "scene/mesh.h"
 #include "scene/object_mesh.h"
 #include "scene/transform.h"
+#include "shading/shadow_views.h"
 #include "shading/lighting.h"
 #include "shading/pack.h"
 #include "texture/texture_sampler.h"
@@ -86,6 +87,7 @@ struct WorldVertex {
   glm::vec3 added;  // Gouraud, textured: the part the texture does not modulate
   glm::vec2 uv;     // textured by mesh UVs: the transformed UV
   glm::vec3 proxy;  // per-fragment mapping: the point in the proxy's canonical frame
+  bool band;        // Gouraud: the shadow maps may disagree with the rays here (shadowBand)
 };
 
 // A material's texture as the GPU samples it (shared by the objects that use the material).
@@ -95,6 +97,7 @@ struct ReferenceTexture {
 };
 
 struct ObjectData {
+  std::uint32_t index; // in Scene::objects
   glm::mat4 model;
   glm::mat4 normalMat; // GpuObject::normalMatrix: inverse-transpose in the upper 3×3
   bool flipped;        // mirrored: the winding that faces the viewer is reversed
@@ -103,6 +106,11 @@ struct ObjectData {
   Mesh mesh;
   std::vector<WorldVertex> vertices;
   std::vector<glm::vec3> faceColours; // flat: one per triangle
+  std::vector<std::uint8_t> faceBand; // flat, when the band is wanted: one per triangle
+  // The shadow rays (null: no light casts shadows, or they cannot be traced) and whether the
+  // shadow band is wanted (RasterReferenceOptions::shadowBand).
+  const MeshShadowRays *shadows = nullptr;
+  bool band = false;
   // Textured materials (the GPU's GpuObject and specialization constants).
   const ReferenceTexture *texture = nullptr;
   std::uint32_t textureMode = gpu::kTextureNone;
@@ -136,6 +144,7 @@ struct ScreenTriangle {
   int minX, minY, maxX, maxY; // pixels whose centres may be covered, clamped to the screen
   std::uint32_t object;
   glm::vec3 flatColour;
+  bool band; // flat and Gouraud: a point the triangle was shaded at is in the shadow band
 };
 
 struct Viewport {
@@ -195,7 +204,7 @@ ScreenVertex toScreen(const ClipVertex &c, const Viewport &vp) {
 }
 
 void emitTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, std::uint32_t object,
-                  const glm::vec3 &flatColour, const Viewport &vp,
+                  const glm::vec3 &flatColour, bool band, const Viewport &vp,
                   std::vector<ScreenTriangle> &out) {
   std::int64_t area2 = cross2(v1.x - v0.x, v1.y - v0.y, v2.x - v0.x, v2.y - v0.y);
   if (area2 == 0) return;
@@ -217,7 +226,7 @@ void emitTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, std::uint32
       std::min<std::int64_t>(vp.height - 1, lastPixel(std::max({v0.y, v1.y, v2.y})));
   if (minX > maxX || minY > maxY) return;
   out.push_back(
-      {{v0, v1, v2}, area2, int(minX), int(minY), int(maxX), int(maxY), object, flatColour});
+      {{v0, v1, v2}, area2, int(minX), int(minY), int(maxX), int(maxY), object, flatColour, band});
 }
 
 // Culls, clips and projects one triangle; appends 0 or more screen triangles.
@@ -266,11 +275,14 @@ void setupTriangle(const ObjectData &obj, std::uint32_t objectIndex, std::uint32
 
   const glm::vec3 flatColour =
       obj.method == ShadingMethod::Flat ? obj.faceColours[triangle] : glm::vec3(0.0f);
+  const bool band = obj.method == ShadingMethod::Flat      ? obj.band && obj.faceBand[triangle]
+                    : obj.method == ShadingMethod::Gouraud ? w[0]->band || w[1]->band || w[2]->band
+                                                           : false;
   const ScreenVertex first = toScreen(poly.v[0], vp);
   ScreenVertex prev = toScreen(poly.v[1], vp);
   for (std::size_t k = 2; k < poly.size; ++k) {
     const ScreenVertex cur = toScreen(poly.v[k], vp);
-    emitTriangle(first, prev, cur, objectIndex, flatColour, vp, out);
+    emitTriangle(first, prev, cur, objectIndex, flatColour, band, vp, out);
     prev = cur;
   }
 }
@@ -390,8 +402,20 @@ glm::vec3 pixelTexel(const ScreenTriangle &t, const ObjectData &obj, int px, int
   return glm::vec3(sampleTexture(tex.texture, tex.sampler, transformed, lod));
 }
 
+// The frame with the object's own shadow rays (MeshShadowRays::forObject).
+shading::ShadingFrame objectFrame(const ObjectData &obj, const shading::ShadingFrame &frame) {
+  return shading::ShadingFrame(frame.gpu, frame.environmentImage,
+                               obj.shadows ? &obj.shadows->forObject(obj.index) : nullptr);
+}
+
+// Whether world point p of the object, shaded with normal n, is in the shadow band.
+bool inShadowBand(const ObjectData &obj, const glm::vec3 &p, const glm::vec3 &n) {
+  return obj.band && obj.shadows && obj.shadows->inBand(obj.index, glm::dvec3(p), glm::dvec3(n));
+}
+
 glm::vec3 shadePixel(const ScreenTriangle &t, const ObjectData &obj, int px, int py,
-                     const glm::vec3 &eye, const shading::ShadingFrame &frame) {
+                     const glm::vec3 &eye, const shading::ShadingFrame &frame, bool &band) {
+  band = t.band;
   if (obj.method == ShadingMethod::Flat) return t.flatColour;
   const PixelValues v = interpolate(t, px, py);
   if (obj.method == ShadingMethod::Gouraud) {
@@ -403,7 +427,8 @@ glm::vec3 shadePixel(const ScreenTriangle &t, const ObjectData &obj, int px, int
   const gpu::GpuMaterial m =
       obj.texture ? shading::texturedMaterial(obj.material, pixelTexel(t, obj, px, py, v))
                   : obj.material;
-  return shading::shadeSurface(m, v.a, n, eye, frame);
+  band = inShadowBand(obj, v.a, n);
+  return shading::shadeSurface(m, v.a, n, eye, objectFrame(obj, frame));
 }
 
 void prepareObject(const Scene &scene, const Object &object, std::optional<ShadingMethod> override,
@@ -428,10 +453,12 @@ void prepareObject(const Scene &scene, const Object &object, std::optional<Shadi
     }
   }
   if (obj.method == ShadingMethod::Flat) obj.faceColours.resize(obj.mesh.triangleCount());
+  if (obj.method == ShadingMethod::Flat && obj.band) obj.faceBand.resize(obj.mesh.triangleCount());
 }
 
 void computeVertices(ObjectData &obj, std::uint32_t begin, std::uint32_t end, const glm::vec3 &eye,
-                     const shading::ShadingFrame &frame) {
+                     const shading::ShadingFrame &sceneFrame) {
+  const shading::ShadingFrame frame = objectFrame(obj, sceneFrame);
   for (std::uint32_t i = begin; i < end; ++i) {
     const Vertex &v = obj.mesh.vertices[i];
     WorldVertex &w = obj.vertices[i];
@@ -440,6 +467,7 @@ void computeVertices(ObjectData &obj, std::uint32_t begin, std::uint32_t end, co
     w.clip = frame.gpu.viewProj * glm::vec4(w.position, 1.0f);
     w.colour = glm::vec3(0.0f);
     w.added = glm::vec3(0.0f);
+    w.band = obj.method == ShadingMethod::Gouraud && inShadowBand(obj, w.position, w.normal);
     if (obj.method == ShadingMethod::Gouraud && !obj.texture) {
       w.colour = shading::shadeSurface(obj.material, w.position, w.normal, eye, frame);
     } else if (obj.method == ShadingMethod::Gouraud) {
@@ -459,7 +487,8 @@ void computeVertices(ObjectData &obj, std::uint32_t begin, std::uint32_t end, co
 
 void computeFaceColours(ObjectData &obj, const std::vector<gpu::GpuFace> &faces,
                         std::uint32_t begin, std::uint32_t end, const glm::vec3 &eye,
-                        const shading::ShadingFrame &frame) {
+                        const shading::ShadingFrame &sceneFrame) {
+  const shading::ShadingFrame frame = objectFrame(obj, sceneFrame);
   for (std::uint32_t i = begin; i < end; ++i) {
     const glm::vec3 p = shading::toWorldPoint(obj.model, glm::vec3(faces[i].center));
     const glm::vec3 n = shading::toWorldNormal(obj.normalMat, glm::vec3(faces[i].normal));
@@ -475,6 +504,7 @@ void computeFaceColours(ObjectData &obj, const std::vector<gpu::GpuFace> &faces,
           m, glm::vec3(sampleTexture(obj.texture->texture, obj.texture->sampler, uv, 0.0f)));
     }
     obj.faceColours[i] = shading::shadeSurface(m, p, n, eye, frame);
+    if (obj.band) obj.faceBand[i] = inShadowBand(obj, p, n);
   }
 }
 
@@ -557,7 +587,8 @@ std::vector<ScreenTriangle> shadeAndSetUp(std::vector<ObjectData> &objects, cons
 // Rows are split into bands, several per thread for balance; each band rasterises every triangle
 // that reaches it and then shades its own pixels. Every pixel's result depends only on the
 // triangle list, so the image is the same for any thread count.
-void rasteriseAndShade(ImageF &image, const std::vector<ScreenTriangle> &triangles,
+void rasteriseAndShade(ImageF &image, std::vector<std::uint8_t> &bandMask,
+                       const std::vector<ScreenTriangle> &triangles,
                        const std::vector<ObjectData> &objects, const glm::vec3 &eye,
                        const shading::ShadingFrame &frame, unsigned threads) {
   const std::uint32_t width = image.width, height = image.height;
@@ -576,8 +607,10 @@ void rasteriseAndShade(ImageF &image, const std::vector<ScreenTriangle> &triangl
         const std::uint32_t t = winner[std::size_t(py) * width + px];
         if (t == kNoTriangle) continue;
         const ScreenTriangle &tri = triangles[t];
+        bool inBand = false;
         image.at(px, py) =
-            glm::vec4(shadePixel(tri, objects[tri.object], px, py, eye, frame), 1.0f);
+            glm::vec4(shadePixel(tri, objects[tri.object], px, py, eye, frame, inBand), 1.0f);
+        if (!bandMask.empty()) bandMask[std::size_t(py) * width + px] = inBand;
       }
     }
   });
@@ -585,11 +618,14 @@ void rasteriseAndShade(ImageF &image, const std::vector<ScreenTriangle> &triangl
 
 } // namespace
 
-ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &options) {
+RasterReferenceResult rasterReference(const Scene &scene, const RasterReferenceOptions &options) {
   const std::uint32_t width = options.width ? options.width : scene.output.width;
   const std::uint32_t height = options.height ? options.height : scene.output.height;
-  ImageF image = makeImage(width, height, glm::vec4(scene.output.background, 0.0f));
-  if (width == 0 || height == 0) return image;
+  RasterReferenceResult result;
+  result.image = makeImage(width, height, glm::vec4(scene.output.background, 0.0f));
+  if (options.shadowBand) result.shadowBand.assign(std::size_t(width) * height, 0);
+  if (width == 0 || height == 0) return result;
+  ImageF &image = result.image;
   const unsigned threads =
       options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
 
@@ -603,24 +639,34 @@ ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &o
     Result<CpuTexture> t = makeCpuTexture(scene.images.at(scene.environment.image), false);
     if (t) environmentImage = std::move(*t);
   }
-  // Shadows by the exact reference's shadow rays (analytic scenes; other scenes are drawn
-  // unshadowed): the raster reference emulates the pipelines, not the shadow maps' resolution.
-  const std::unique_ptr<ShadowOracle> shadows = makeShadowRays(scene);
+  // Shadows by the exact reference's shadow rays, from each point moved onto its object's
+  // analytic surface (scenes of procedural primitives; scenes with meshes from files are drawn
+  // unshadowed): the raster reference emulates the pipelines, not the shadow maps' resolution,
+  // which the band marks.
+  const std::unique_ptr<MeshShadowRays> shadows = makeMeshShadowRays(scene);
+  result.shadowsTraced = shadows || !shadowLayout(scene).any();
   const auto frame = std::make_unique<shading::ShadingFrame>(
-      *gpuFrame, environmentImage ? &*environmentImage : nullptr, shadows.get());
+      *gpuFrame, environmentImage ? &*environmentImage : nullptr, nullptr);
   const glm::vec3 eye = scene.camera.position;
   if (scene.environment.enabled) drawSky(image, gpuFrame->invViewProj, *frame);
 
   const std::vector<std::unique_ptr<ReferenceTexture>> textures = referenceTextures(scene);
   std::vector<ObjectData> objects(scene.objects.size());
   parallelFor(objects.size(), threads, [&](std::size_t o) {
+    objects[o].index = std::uint32_t(o);
+    objects[o].shadows = shadows.get();
+    objects[o].band = options.shadowBand;
     prepareObject(scene, scene.objects[o], options.shading, textures, objects[o]);
   });
   const Viewport vp{int(width), int(height), kGuardBandPixels / float(width),
                     kGuardBandPixels / float(height)};
   const std::vector<ScreenTriangle> triangles = shadeAndSetUp(objects, eye, *frame, vp, threads);
-  rasteriseAndShade(image, triangles, objects, eye, *frame, threads);
-  return image;
+  rasteriseAndShade(image, result.shadowBand, triangles, objects, eye, *frame, threads);
+  return result;
+}
+
+ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &options) {
+  return rasterReference(scene, options).image;
 }
 
 } // namespace sl

@@ -12,6 +12,7 @@
 // renderer. Runs on all cores (rows are split between threads).
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "core/float_image.h"
 #include "scene/scene.h"
@@ -23,8 +24,24 @@ struct RasterReferenceOptions {
   std::uint32_t width = 0;              // 0: the scene's output size
   std::uint32_t height = 0;
   unsigned threads = 0; // 0: hardware concurrency
+  // Also mark where the GPU's shadow maps may disagree with the reference's shadow rays
+  // (RasterReferenceResult::shadowBand), at the places each pipeline evaluates the model:
+  // Phong per pixel, Gouraud per vertex and flat per face (a triangle is marked where any of its
+  // vertices is).
+  bool shadowBand = false;
 };
 
+struct RasterReferenceResult {
+  ImageF image;
+  std::vector<std::uint8_t> shadowBand; // per pixel, row-major, when asked for: 1 = in the band
+  // False where lights cast shadows but the scene holds meshes from files, which the shadow rays
+  // cannot intersect: the image is then drawn without shadows.
+  bool shadowsTraced = true;
+};
+
+RasterReferenceResult rasterReference(const Scene &scene,
+                                      const RasterReferenceOptions &options = {});
+// The image alone.
 ImageF renderRasterReference(const Scene &scene, const RasterReferenceOptions &options = {});
 
 } // namespace sl

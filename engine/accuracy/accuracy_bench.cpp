@@ -38,6 +38,16 @@ Result<void> validationClean(const GpuSession &gpu) {
 
 } // namespace
 
+const char *toString(BenchReference reference) {
+  switch (reference) {
+  case BenchReference::Exact:
+    return "exact";
+  case BenchReference::RasterPhong:
+    return "raster-phong";
+  }
+  return "?";
+}
+
 Result<BenchReport> runBench(const BenchOptions &o) {
   const auto t0 = std::chrono::steady_clock::now();
   Result<std::vector<BenchScene>> scenes = loadSweepScenes(o);
@@ -53,11 +63,12 @@ Result<BenchReport> runBench(const BenchOptions &o) {
   report.driver = gpu.context.chosen.driver;
   report.build = fmt::format("shadelab 0.1.0, {}", SHADELAB_BUILD_TYPE);
   const int warmup = o.quick ? 1 : o.warmup;
-  report.rows = runSweeps(gpu, *scenes,
-                          {.quick = o.quick,
-                           .warmup = warmup,
-                           .frames = o.quick ? std::min(o.frames, 5) : o.frames,
-                           .imagesDir = o.outDir / "images"});
+  Result<SweepResults> sweeps = runSweeps(
+      gpu, *scenes,
+      {.quick = o.quick, .warmup = warmup, .frames = o.quick ? std::min(o.frames, 5) : o.frames});
+  if (!sweeps) return sweeps.error();
+  report.rows = std::move(sweeps->rows);
+  report.images = std::move(sweeps->images);
   if (o.effects) {
     Result<EffectsReport> effects =
         runEffects(gpu, o, warmup, o.quick ? std::min(o.frames, 3) : o.frames);

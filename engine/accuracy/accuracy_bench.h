@@ -9,9 +9,12 @@
 // lights on a ring above the scene's centre (deterministic), so every scene sweeps the same way.
 // For each configuration it measures GPU time per frame (timestamp queries; median, 10th and 90th
 // percentile after warm-up), CPU time per frame (record + submit + wait), pipeline statistics, and
-// the error against the exact reference (engine/reference/exact_reference.h, 1 sample per pixel):
-// shading error where both cover the pixel, silhouette error as the count of pixels whose coverage
-// differs.
+// the error against a reference at 1 sample per pixel: shading error where both cover the pixel,
+// silhouette error as the count of pixels whose coverage differs. The reference (BenchReference)
+// is the exact one (engine/reference/exact_reference.h) where exactReferenceSupports says it can
+// draw the scene, else the raster reference's Phong pipeline with every sphere at the sweep's
+// finest tessellation (docs/benchmarks.md, "The reference"). A row in which no pixel is covered by
+// both is an error: it would have no error to report.
 //
 // The effects section (docs/benchmarks.md, "Effects on demand") measures, in the same run, what
 // shadows, the environment and MSAA cost when a scene uses them, what their code costs a scene
@@ -23,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "core/float_image.h"
 #include "core/result.h"
 #include "gpu/context.h"
 #include "gpu/timestamps.h"
@@ -44,6 +48,13 @@ struct BenchOptions {
   LoadOptions load; // --asset-root, for glTF models in the scenes
 };
 
+// What a row's error is measured against.
+enum class BenchReference {
+  Exact,       // the exact reference (analytic surfaces, double precision)
+  RasterPhong, // the raster reference's Phong pipeline, spheres at the sweep's finest tessellation
+};
+const char *toString(BenchReference reference); // "exact", "raster-phong"
+
 struct BenchRow {
   std::string scene; // file stem
   std::string sweep; // "tessellation", "resolution" or "lights"
@@ -54,9 +65,18 @@ struct BenchRow {
   std::uint32_t lights; // point lights (ambient lights not counted)
   double gpuMedianMs, gpuP10Ms, gpuP90Ms, cpuMedianMs, firstFrameMs;
   PipelineStats statistics;
-  ImageMetrics shading;       // against the exact reference, where both cover the pixel
+  BenchReference reference = BenchReference::Exact;
+  std::string whyNotExact;    // RasterPhong: what the exact reference cannot draw (its message)
+  ImageMetrics shading;       // against `reference`, where both cover the pixel (compared > 0)
   std::size_t silhouette = 0; // pixels covered in exactly one of render and reference
   double referenceSeconds = 0;
+};
+
+// An image of the base configuration, for the side-by-side figure: written as images/`file`
+// with the other outputs, once the whole run has succeeded.
+struct BenchImage {
+  std::string file;
+  ImageF image;
 };
 
 // GPU times below are medians over frames interleaved round-robin across the configurations
@@ -125,16 +145,18 @@ struct EffectsReport {
 struct BenchReport {
   std::string device, driver, build;
   std::vector<BenchRow> rows;
-  EffectsReport effects; // empty when BenchOptions::effects is false
+  std::vector<BenchImage> images; // the sweeps' base configuration
+  EffectsReport effects;          // empty when BenchOptions::effects is false
   std::vector<std::pair<std::string, double>> pipelineCreations; // name, ms
   double seconds = 0;
 };
 
-// Runs the benchmark and writes results.json, results.csv, report.md, images/ and (through
-// scripts/plot_bench.py, copied beside the executable) the PNG plots into options.outDir; the
-// effects section adds results.json's "effects" and effects_{costs,unused,pipelines,
-// shadow_resolution,msaa}.csv. The pipeline-creation measurement sets SHADELAB_PIPELINE_CACHE
-// and MESA_SHADER_CACHE_DIR to a temporary folder while it runs (and restores them).
+// Runs the benchmark and, when every part succeeded, writes results.json, results.csv, report.md,
+// images/ and (through scripts/plot_bench.py, copied beside the executable) the PNG plots into
+// options.outDir (on an error, nothing but the empty folders); the effects section adds
+// results.json's "effects" and effects_{costs,unused,pipelines,shadow_resolution,msaa}.csv. The
+// pipeline-creation measurement sets SHADELAB_PIPELINE_CACHE and MESA_SHADER_CACHE_DIR to a
+// temporary folder while it runs (and restores them).
 Result<BenchReport> runBench(const BenchOptions &options);
 
 } // namespace sl

@@ -10,6 +10,7 @@
 
 #include "core/log.h"
 #include "gpu/shaders.h"
+#include "image/image_io.h"
 
 namespace sl {
 
@@ -40,12 +41,13 @@ nlohmann::json toJson(const BenchRow &r) {
           {"fragment_invocations", r.statistics.fragmentInvocations},
           {"compute_invocations", r.statistics.computeInvocations},
           {"primitives", r.statistics.clippingPrimitives},
+          {"reference", toString(r.reference)},
+          {"compared_pixels", r.shading.compared},
           {"shading_rmse", r.shading.rmse},
           {"shading_psnr",
            std::isfinite(r.shading.psnr) ? nlohmann::json(r.shading.psnr) : nlohmann::json("inf")},
           {"shading_max", r.shading.maxAbs},
           {"shading_p99", r.shading.p99},
-          {"shading_pixels", r.shading.compared},
           {"silhouette_pixels", r.silhouette},
           {"reference_seconds", r.referenceSeconds}};
 }
@@ -213,24 +215,29 @@ void writeReport(const BenchReport &report, const fs::path &dir, bool plots) {
      << "Device: " << report.device << " (" << report.driver << "); build " << report.build << "; "
      << fmt::format("{:.0f}", report.seconds) << " s.\n\n"
      << "GPU time: median of the timed frames (timestamp queries), [p10, p90] in brackets. Error "
-        "against the exact reference (1 sample per pixel): shading RMSE and max where both cover "
-        "the "
-        "pixel; silhouette = pixels covered in only one of the two.\n";
+        "against the row's reference at 1 sample per pixel: `exact` (rays against the analytic "
+        "surfaces) where it can draw the scene, else `raster-phong` (the CPU raster reference's "
+        "Phong pipeline, spheres at the sweep's finest tessellation; docs/benchmarks.md, \"The "
+        "reference\"). Shading RMSE and max over the pixels both cover (compared px); silhouette "
+        "= pixels covered in only one of the two.\n";
   std::string lastTable;
   for (const BenchRow &r : report.rows) {
     const std::string table = r.scene + " / " + r.sweep;
     if (table != lastTable) {
-      md << "\n## " << table << "\n\n"
-         << "| method | size | spheres | triangles | lights | GPU ms | CPU ms | shading RMSE | "
-            "shading max | "
-            "silhouette px |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      md << "\n## " << table << "\n\n";
+      if (r.reference != BenchReference::Exact)
+        md << "Reference: " << toString(r.reference) << " (" << r.whyNotExact << ").\n\n";
+      md << "| method | size | spheres | triangles | lights | GPU ms | CPU ms | reference | "
+            "compared px | shading RMSE | shading max | silhouette px "
+            "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       lastTable = table;
     }
-    md << fmt::format("| {} | {}×{} | {}×{} | {} | {} | {:.2f} [{:.2f}, {:.2f}] | {:.2f} | {:.5f} "
-                      "| {:.4f} | {} |\n",
+    md << fmt::format("| {} | {}×{} | {}×{} | {} | {} | {:.2f} [{:.2f}, {:.2f}] | {:.2f} | {} | {} "
+                      "| {:.5f} | {:.4f} | {} |\n",
                       toString(r.method), r.width, r.height, r.segments, r.rings, r.triangles,
                       r.lights, r.gpuMedianMs, r.gpuP10Ms, r.gpuP90Ms, r.cpuMedianMs,
-                      r.shading.rmse, r.shading.maxAbs, r.silhouette);
+                      toString(r.reference), r.shading.compared, r.shading.rmse, r.shading.maxAbs,
+                      r.silhouette);
   }
   md << "\n## Pipeline creation\n\n| pipeline | ms |\n|---|---|\n";
   for (auto &[name, ms] : report.pipelineCreations)
@@ -264,6 +271,8 @@ bool runPlots(const fs::path &dir) {
 
 Result<void> writeBenchOutputs(const BenchReport &report, const fs::path &dir) {
   if (Result<void> w = writeOutputs(report, dir); !w) return w;
+  for (const BenchImage &image : report.images)
+    if (Result<void> w = writeImage(dir / "images" / image.file, image.image); !w) return w;
   const bool plots = !report.rows.empty() && runPlots(dir);
   writeReport(report, dir, plots);
   return {};

@@ -1,5 +1,6 @@
 #include "accuracy/sweeps.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,20 +13,19 @@
 #include "core/log.h"
 #include "core/stats.h"
 #include "image/image_io.h"
-#include "io/scene_loader.h"
+#include "io/gltf_scene.h"
 #include "reference/exact_reference.h"
+#include "reference/raster_reference.h"
 #include "render/render_frame.h"
 
 namespace sl {
 
 namespace {
 
-struct Tessellation {
-  std::uint32_t segments, rings, icoLevel;
-};
+using Tessellation = BenchTessellation;
 
 struct Sweeps {
-  std::vector<Tessellation> tessellations;
+  std::vector<Tessellation> tessellations; // coarsest first
   std::vector<std::pair<std::uint32_t, std::uint32_t>> resolutions;
   std::vector<std::uint32_t> lightCounts;
   Tessellation baseTessellation;
@@ -69,10 +69,103 @@ std::vector<Config> configurations(const Sweeps &sw) {
   return configs;
 }
 
-// The scene with its spheres tessellated as `t`, its output size `w`×`h` and `lights` point lights
-// on a ring above the camera target (the scene's ambient lights kept).
-Scene configure(const Scene &base, Tessellation t, std::uint32_t w, std::uint32_t h,
-                std::uint32_t lights) {
+// A sweep's reference image at one configuration, and how long it took.
+struct Reference {
+  BenchReference kind;
+  std::string whyNotExact; // RasterPhong: exactReferenceSupports' message
+  ImageF image;
+  double seconds = 0;
+};
+
+// The exact reference of `scene` (`base` configured as `cfg`) or, where it cannot draw the scene,
+// the raster reference's Phong pipeline on `base` configured with every sphere at `finest`: the
+// model evaluated at every pixel centre on the finest geometry the sweep draws, so that the
+// tessellation sweep still shows what coarse spheres cost (docs/benchmarks.md, "The reference").
+Reference referenceFor(const Scene &base, const Scene &scene, const Config &cfg,
+                       Tessellation finest) {
+  if (Result<void> exact = exactReferenceSupports(base); !exact) {
+    const auto start = std::chrono::steady_clock::now();
+    Reference r{BenchReference::RasterPhong, exact.error().message};
+    r.image = renderRasterReference(benchConfiguration(base, finest, cfg.w, cfg.h, cfg.lights),
+                                    {.shading = ShadingMethod::Phong});
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+  ExactReferenceResult exact = renderExactReference(scene);
+  return {BenchReference::Exact, "", std::move(exact.image), exact.seconds};
+}
+
+// The row as messages name it: "tessellation, phong, 320x240, spheres 8x4, 8 lights".
+std::string rowLabel(const Config &cfg, ShadingMethod m) {
+  return fmt::format("{}, {}, {}x{}, spheres {}x{}, {} lights", cfg.sweep, toString(m), cfg.w,
+                     cfg.h, cfg.t.segments, cfg.t.rings, cfg.lights);
+}
+
+// One pipeline at one configuration: the first frame (read back as `image`) and its error against
+// the reference, then the warm-up and the timed frames. A row that compares no pixel is an error,
+// raised before its frames are timed.
+Result<BenchRow> measure(GpuSession &gpu, const BenchScene &bench, const Scene &scene,
+                         const Config &cfg, ShadingMethod m, const Reference &ref,
+                         const SweepSettings &settings, ImageF &image) {
+  const FrameOptions first{.shading = m};
+  BenchRow row{};
+  row.scene = bench.name;
+  row.sweep = cfg.sweep;
+  row.method = m;
+  row.width = cfg.w;
+  row.height = cfg.h;
+  row.segments = cfg.t.segments;
+  row.rings = cfg.t.rings;
+  row.triangles = gpu.scene.triangleCount;
+  row.lights = cfg.lights;
+  row.reference = ref.kind;
+  row.whyNotExact = ref.whyNotExact;
+  row.referenceSeconds = ref.seconds;
+  row.firstFrameMs = renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, first).cpuMs;
+  image = readbackImage(gpu.target);
+  const std::string where = bench.scene.source.empty() ? bench.name : bench.scene.source.string();
+  Result<ImageMetrics> metrics = compareImages(image, ref.image, CompareMask::BothCovered);
+  if (!metrics)
+    return Error{
+        fmt::format("{}: bench row {}: {}", where, rowLabel(cfg, m), metrics.error().message)};
+  if (metrics->compared == 0)
+    return Error{fmt::format("{}: bench row {}: no pixel is covered by both the render and the {} "
+                             "reference, so the row has no error to report (is the scene in "
+                             "view?)",
+                             where, rowLabel(cfg, m), toString(ref.kind))};
+  row.shading = *metrics;
+  row.silhouette = metrics->coverageMismatch;
+  for (int i = 1; i < settings.warmup; ++i)
+    renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, first);
+  std::vector<double> gpuMs, cpuMs;
+  const FrameOptions timed{.shading = m, .readback = false};
+  for (int i = 0; i < settings.frames; ++i) {
+    const FrameTiming t = renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, timed);
+    gpuMs.push_back(t.gpuMs);
+    cpuMs.push_back(t.cpuMs);
+    if (t.statistics) row.statistics = *t.statistics;
+  }
+  row.gpuMedianMs = median(gpuMs);
+  row.gpuP10Ms = nearestRankPercentile(gpuMs, 10);
+  row.gpuP90Ms = nearestRankPercentile(gpuMs, 90);
+  row.cpuMedianMs = median(cpuMs);
+  return row;
+}
+
+// The images of the base configuration, for the side-by-side figure.
+void addBaseImages(std::vector<BenchImage> &images, const std::string &name, ShadingMethod m,
+                   ImageF image, const ImageF &reference) {
+  images.push_back(
+      {fmt::format("{}_{}_error.png", name, toString(m)), errorHeatmap(image, reference, 0.1)});
+  images.push_back({fmt::format("{}_{}.png", name, toString(m)), std::move(image)});
+  if (m == kAllShadingMethods[0])
+    images.push_back({fmt::format("{}_reference.png", name), reference});
+}
+
+} // namespace
+
+Scene benchConfiguration(const Scene &base, BenchTessellation t, std::uint32_t w, std::uint32_t h,
+                         std::uint32_t lights) {
   Scene s = base;
   s.output.width = w;
   s.output.height = h;
@@ -103,56 +196,6 @@ Scene configure(const Scene &base, Tessellation t, std::uint32_t w, std::uint32_
   return s;
 }
 
-// One pipeline at one configuration: the first frame (read back as `image`), the warm-up, the
-// timed frames, and the error of the image against the reference.
-BenchRow measure(GpuSession &gpu, const Scene &scene, const Config &cfg, ShadingMethod m,
-                 const ExactReferenceResult &ref, const SweepSettings &settings, ImageF &image) {
-  const FrameOptions first{.shading = m};
-  BenchRow row{};
-  row.sweep = cfg.sweep;
-  row.method = m;
-  row.width = cfg.w;
-  row.height = cfg.h;
-  row.segments = cfg.t.segments;
-  row.rings = cfg.t.rings;
-  row.triangles = gpu.scene.triangleCount;
-  row.lights = cfg.lights;
-  row.firstFrameMs = renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, first).cpuMs;
-  image = readbackImage(gpu.target);
-  for (int i = 1; i < settings.warmup; ++i)
-    renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, first);
-  std::vector<double> gpuMs, cpuMs;
-  const FrameOptions timed{.shading = m, .readback = false};
-  for (int i = 0; i < settings.frames; ++i) {
-    const FrameTiming t = renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, timed);
-    gpuMs.push_back(t.gpuMs);
-    cpuMs.push_back(t.cpuMs);
-    if (t.statistics) row.statistics = *t.statistics;
-  }
-  row.gpuMedianMs = median(gpuMs);
-  row.gpuP10Ms = nearestRankPercentile(gpuMs, 10);
-  row.gpuP90Ms = nearestRankPercentile(gpuMs, 90);
-  row.cpuMedianMs = median(cpuMs);
-  Result<ImageMetrics> metrics = compareImages(image, ref.image, CompareMask::BothCovered);
-  if (metrics) {
-    row.shading = *metrics;
-    row.silhouette = metrics->coverageMismatch;
-  }
-  row.referenceSeconds = ref.seconds;
-  return row;
-}
-
-// The images of the base configuration, for the side-by-side figure.
-void writeBaseImages(const std::filesystem::path &dir, const std::string &name, ShadingMethod m,
-                     const ImageF &image, const ImageF &reference) {
-  (void)writeImage(dir / fmt::format("{}_{}.png", name, toString(m)), image);
-  (void)writeImage(dir / fmt::format("{}_{}_error.png", name, toString(m)),
-                   errorHeatmap(image, reference, 0.1));
-  (void)writeImage(dir / fmt::format("{}_reference.png", name), reference);
-}
-
-} // namespace
-
 Result<BenchScene> loadBenchScene(const std::filesystem::path &p, const LoadOptions &load) {
   namespace fs = std::filesystem;
   fs::path resolved = p;
@@ -160,47 +203,52 @@ Result<BenchScene> loadBenchScene(const std::filesystem::path &p, const LoadOpti
     const fs::path fromSource = fs::path(SHADELAB_SOURCE_DIR) / p;
     if (fs::exists(fromSource)) resolved = fromSource;
   }
-  Result<Scene> s = loadSceneFile(resolved, load);
+  Result<Scene> s = loadSceneOrModel(resolved, std::nullopt, load);
   if (!s) return s.error();
   return BenchScene{p.stem().string(), std::move(*s)};
 }
 
-std::vector<BenchRow> runSweeps(GpuSession &gpu, const std::vector<BenchScene> &scenes,
-                                const SweepSettings &settings) {
+Result<SweepResults> runSweeps(GpuSession &gpu, const std::vector<BenchScene> &scenes,
+                               const SweepSettings &settings) {
   const Sweeps sw = sweepsFor(settings.quick);
   const std::vector<Config> configs = configurations(sw);
   // A progress line on a terminal only; logs get the per-configuration lines of --verbose.
   const bool progress = ::isatty(STDERR_FILENO);
   const std::size_t total = scenes.size() * 3 * configs.size();
-  std::vector<BenchRow> rows;
-  for (const auto &[name, base] : scenes) {
-    std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, ExactReferenceResult>
-        references;
+  SweepResults results;
+  for (const BenchScene &bench : scenes) {
+    std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, Reference> references;
     for (const Config &cfg : configs) {
-      const Scene scene = configure(base, cfg.t, cfg.w, cfg.h, cfg.lights);
+      const Scene scene = benchConfiguration(bench.scene, cfg.t, cfg.w, cfg.h, cfg.lights);
       auto key = std::tuple(cfg.w, cfg.h, cfg.lights);
-      if (!references.count(key)) references[key] = renderExactReference(scene);
-      const ExactReferenceResult &ref = references[key];
+      if (!references.count(key))
+        references[key] = referenceFor(bench.scene, scene, cfg, sw.tessellations.back());
+      const Reference &ref = references[key];
       useScene(gpu, scene);
       useTarget(gpu, {cfg.w, cfg.h}, ColorFormat::Float32);
       for (ShadingMethod m : kAllShadingMethods) {
         ImageF image;
-        BenchRow row = measure(gpu, scene, cfg, m, ref, settings, image);
-        row.scene = name;
+        Result<BenchRow> row = measure(gpu, bench, scene, cfg, m, ref, settings, image);
+        if (!row) {
+          if (progress) std::fprintf(stderr, "\n");
+          return row.error();
+        }
         if (cfg.sweep == "tessellation" && cfg.t.segments == sw.baseTessellation.segments)
-          writeBaseImages(settings.imagesDir, name, m, image, ref.image);
-        log::info(
-            "bench: {} {} {} {}x{} {}x{} lights {}: gpu {:.2f} ms, rmse {:.5f}, silhouette {}",
-            name, cfg.sweep, toString(m), cfg.w, cfg.h, cfg.t.segments, cfg.t.rings, cfg.lights,
-            row.gpuMedianMs, row.shading.rmse, row.silhouette);
+          addBaseImages(results.images, bench.name, m, std::move(image), ref.image);
+        log::info("bench: {} {} {} {}x{} {}x{} lights {}: gpu {:.2f} ms, rmse {:.5f} over {} "
+                  "pixels against {}, silhouette {}",
+                  bench.name, cfg.sweep, toString(m), cfg.w, cfg.h, cfg.t.segments, cfg.t.rings,
+                  cfg.lights, row->gpuMedianMs, row->shading.rmse, row->shading.compared,
+                  toString(ref.kind), row->silhouette);
         if (progress)
-          std::fprintf(stderr, "\rbench: %zu of %zu configurations", rows.size() + 1, total);
-        rows.push_back(row);
+          std::fprintf(stderr, "\rbench: %zu of %zu configurations", results.rows.size() + 1,
+                       total);
+        results.rows.push_back(std::move(*row));
       }
     }
   }
   if (progress && total > 0) std::fprintf(stderr, "\n");
-  return rows;
+  return results;
 }
 
 } // namespace sl

@@ -1,7 +1,8 @@
 #pragma once
 // The sweeps of the accuracy bench (accuracy_bench.h): every scene with every pipeline across
 // tessellation, resolution and light count around a base configuration, against the exact
-// reference.
+// reference where it can draw the scene and the raster reference's Phong otherwise
+// (BenchReference).
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -17,20 +18,36 @@ struct BenchScene {
   Scene scene;
 };
 
-// A scene file by a path from the working directory or, when it is not there, from the source
-// tree the program was built from (so `shadelab bench` finds data/scenes/ from anywhere).
+// A scene file (or a glTF model, as `shadelab render` takes it) by a path from the working
+// directory or, when it is not there, from the source tree the program was built from (so `shadelab
+// bench` finds data/scenes/ from anywhere).
 Result<BenchScene> loadBenchScene(const std::filesystem::path &path, const LoadOptions &load = {});
 
 struct SweepSettings {
-  bool quick = false;              // the --quick sweeps (accuracy_bench.h)
-  int warmup = 3;                  // frames before the timed ones, the first included
-  int frames = 20;                 // timed frames per configuration
-  std::filesystem::path imagesDir; // the base configuration's images and error maps go here
+  bool quick = false; // the --quick sweeps (accuracy_bench.h)
+  int warmup = 3;     // frames before the timed ones, the first included
+  int frames = 20;    // timed frames per configuration
 };
 
-// One row per scene, configuration and pipeline, in that order. A progress line goes to stderr
-// when it is a terminal.
-std::vector<BenchRow> runSweeps(GpuSession &gpu, const std::vector<BenchScene> &scenes,
-                                const SweepSettings &settings);
+// How a sweep sets a scene's spheres (icospheres: `icoLevel`).
+struct BenchTessellation {
+  std::uint32_t segments, rings, icoLevel;
+};
+
+// The scene a row measures: `base` with its spheres tessellated as `t`, its output size
+// `width`×`height` and `lights` point lights on a ring above the camera target in place of its
+// lights other than ambient (which are kept).
+Scene benchConfiguration(const Scene &base, BenchTessellation t, std::uint32_t width,
+                         std::uint32_t height, std::uint32_t lights);
+
+struct SweepResults {
+  std::vector<BenchRow> rows;     // per scene, configuration and pipeline, in that order
+  std::vector<BenchImage> images; // the base configuration's, and its error maps
+};
+
+// Every scene's sweeps; an error names the scene file and the row when a row compares no pixel.
+// A progress line goes to stderr when it is a terminal.
+Result<SweepResults> runSweeps(GpuSession &gpu, const std::vector<BenchScene> &scenes,
+                               const SweepSettings &settings);
 
 } // namespace sl

@@ -29,7 +29,7 @@ shadelab_test(test_cli LIBS shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/tes
 target_compile_definitions(test_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_cli shadelab)
 
-shadelab_test(test_bench LIBS shadelab_render shadelab_reference nlohmann_json::nlohmann_json shadelab_io shadelab_image
+shadelab_test(test_bench LIBS shadelab_accuracy shadelab_render shadelab_reference nlohmann_json::nlohmann_json shadelab_io shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_bench.cpp)
 target_compile_definitions(test_bench PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_bench shadelab)

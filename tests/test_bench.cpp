@@ -1,6 +1,8 @@
 // The accuracy benchmark: the GPU Phong image converges to the exact reference as tessellation
-// rises, and `shadelab bench --quick` writes every output with one row per configuration; its
-// effects section has every row with finite, positive values.
+// rises, and `shadelab bench --quick` writes every output with one row per configuration, each
+// measured against a reference that draws its scene (the exact one, else the raster reference's
+// Phong) and naming it; its effects section has every row with finite, positive values.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,10 +16,14 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "accuracy/sweeps.h"
+#include "gltf_test_support.h"
 #include "gpu_fixture.h"
 #include "image/metrics.h"
-#include "reference/exact_reference.h"
 #include "io/scene_loader.h"
+#include "reference/exact_reference.h"
+#include "reference/raster_reference.h"
+#include "scene/primitives.h"
 
 #include "run_command.h"
 
@@ -54,6 +60,34 @@ TEST_F(GpuTest, PhongConvergesToTheExactReferenceWithTessellation) {
   }
 }
 
+double number(const nlohmann::json &row, const char *field) {
+  EXPECT_TRUE(row.contains(field)) << field << " missing in " << row.dump();
+  return row.contains(field) && row.at(field).is_number() ? row.at(field).get<double>()
+                                                          : std::nan("");
+}
+
+// The pixels a sphere of radius r centred on the view axis covers, seen from distance d through a
+// vertical field of view fovY at `height` pixels: a disc of radius tan(asin(r/d))/tan(fovY/2)
+// times height/2.
+double sphereDiscPixels(double r, double d, double fovYDegrees, double height) {
+  const double radius = (r / std::sqrt(d * d - r * r)) /
+                        std::tan(0.5 * fovYDegrees * 3.14159265358979 / 180.0) * 0.5 * height;
+  return 3.14159265358979 * radius * radius;
+}
+
+// results.json's rows by "scene/sweep/segments/lights" (one configuration) and method.
+using RowsByConfig = std::map<std::string, std::map<std::string, nlohmann::json>>;
+RowsByConfig byConfiguration(const nlohmann::json &rows) {
+  RowsByConfig out;
+  for (const auto &row : rows)
+    out[fmt::format("{}/{}/{}/{}", row.at("scene").get<std::string>(),
+                    row.at("sweep").get<std::string>(), row.at("segments").get<int>(),
+                    row.at("lights").get<int>())][row.at("method").get<std::string>()] = row;
+  return out;
+}
+
+double rmseOf(const nlohmann::json &row) { return row.at("shading_rmse").get<double>(); }
+
 TEST(Bench, QuickRunWritesEveryOutputWithARowPerConfiguration) {
   const fs::path dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / "bench_quick";
   fs::remove_all(dir);
@@ -74,24 +108,165 @@ TEST(Bench, QuickRunWritesEveryOutputWithARowPerConfiguration) {
   for (const auto &row : j.at("rows")) {
     for (const char *field :
          {"scene", "sweep", "method", "width", "height", "triangles", "lights", "gpu_ms_median",
-          "gpu_ms_p10", "gpu_ms_p90", "cpu_ms_median", "shading_rmse", "shading_max",
-          "silhouette_pixels", "fragment_invocations"})
+          "gpu_ms_p10", "gpu_ms_p90", "cpu_ms_median", "reference", "compared_pixels",
+          "shading_rmse", "shading_max", "silhouette_pixels", "fragment_invocations"})
       ASSERT_TRUE(row.contains(field)) << field;
     EXPECT_GT(row.at("gpu_ms_median").get<double>(), 0.0);
-    EXPECT_GE(row.at("shading_rmse").get<double>(), 0.0);
+    EXPECT_EQ(row.at("reference"), "exact") << "both scenes are analytic: " << row.dump();
     EXPECT_LE(row.at("gpu_ms_p10").get<double>(), row.at("gpu_ms_p90").get<double>());
+  }
+  const RowsByConfig rows = byConfiguration(j.at("rows"));
+  // Per configuration, the error falls from flat to Gouraud to Phong: the model evaluated once per
+  // triangle, at the vertices, at every pixel (docs/benchmarks.md's tables; on lavapipe the
+  // closest pair, default.json at 8×4, is 0.0464 against 0.0452 at 320×240).
+  for (const auto &[config, methods] : rows) {
+    ASSERT_EQ(methods.size(), 3u) << config;
+    EXPECT_GT(rmseOf(methods.at("flat")), rmseOf(methods.at("gouraud"))) << config;
+    EXPECT_GT(rmseOf(methods.at("gouraud")), rmseOf(methods.at("phong"))) << config;
+  }
+  // bench_sphere's sphere (radius 1, seen from 3.256 along the view axis, 45° at 240 rows) covers
+  // a disc of 27 465 pixels; at 128×64 both images cover it but for the silhouette (40 pixels
+  // measured) and the disc's rounding to pixel centres (a few), and Phong is within 2× of the
+  // 1.6e-4 measured on lavapipe (the mesh is 3e-4 radii inside the sphere).
+  const double disc = sphereDiscPixels(1.0, std::sqrt(0.36 + 3.2 * 3.2), 45.0, 240.0);
+  for (const auto &[method, row] : rows.at("bench_sphere/tessellation/128/8")) {
+    EXPECT_NEAR(number(row, "compared_pixels"), disc, 60.0) << method;
+    if (method == "phong") EXPECT_LT(rmseOf(row), 3.2e-4);
   }
   std::ifstream csv(dir / "results.csv");
   std::size_t lines = 0;
   for (std::string line; std::getline(csv, line);)
     if (!line.empty() && line[0] != '#') ++lines;
   EXPECT_EQ(lines, 1 + j.at("rows").size()); // header + rows
+  std::ifstream md(dir / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("| reference | compared px |"), std::string::npos);
 }
 
-double number(const nlohmann::json &row, const char *field) {
-  EXPECT_TRUE(row.contains(field)) << field << " missing in " << row.dump();
-  return row.contains(field) && row.at(field).is_number() ? row.at(field).get<double>()
-                                                          : std::nan("");
+// ---- the reference each row is measured against -----------------------------------------------
+
+// A sphere of radius 1 as bench_sphere.json frames it, as a glTF file: makeSphere's vertices at
+// 128×64 (the finest --quick tessellation), smooth normals, indices.
+std::string gltfSphere() {
+  const Mesh mesh = makeSphere(1.0f, 128, 64);
+  std::vector<float> positions, normals;
+  for (const Vertex &v : mesh.vertices) {
+    positions.insert(positions.end(), {v.position.x, v.position.y, v.position.z});
+    normals.insert(normals.end(), {v.normal.x, v.normal.y, v.normal.z});
+  }
+  gltf_test::Builder b;
+  const int p = b.accessor(b.view(positions), 5126, mesh.vertices.size(), "VEC3",
+                           {{"min", {-1, -1, -1}}, {"max", {1, 1, 1}}});
+  const int n = b.floats(normals, "VEC3", 3);
+  const int i = b.accessor(b.view(mesh.indices), 5125, mesh.indices.size(), "SCALAR");
+  b.meshNode({{"attributes", {{"POSITION", p}, {"NORMAL", n}}}, {"indices", i}});
+  return b.finish();
+}
+
+// A scene as bench_sphere.json frames its sphere, with `object` as its one object. The bench
+// replaces every light but the ambient one.
+std::string sphereScene(const std::string &object) {
+  return R"({"camera": {"position": [0, 0.6, 3.2], "target": [0, 0, 0], "fov_y": 45},
+    "output": {"width": 320, "height": 240, "background": [0.05, 0.05, 0.06]},
+    "lights": [{"type": "ambient", "ambient": [0.15, 0.15, 0.15]}],
+    "materials": {
+      "plain": {"diffuse": [0.8, 0.45, 0.3], "specular": [0.6, 0.6, 0.6], "shininess": 32},
+      "checkered": {"diffuse": [0.8, 0.45, 0.3], "specular": [0.6, 0.6, 0.6], "shininess": 32,
+                    "texture": {"checker": {"size": 8, "colors": [[1, 1, 1], [0.05, 0.05, 0.05]]}}}},
+    "objects": [)" +
+         object + "]}";
+}
+
+// The same sphere three ways in one --quick bench: analytic (the exact reference draws it), a
+// glTF mesh and textured (it draws neither, so the raster reference's Phong is used). On main
+// the glTF rows compared 0 pixels and reported RMSE 0, and the textured ones were measured
+// against the untextured sphere.
+TEST(Bench, EachRowIsMeasuredAgainstAReferenceThatDrawsItsScene) {
+  const fs::path dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / "bench_references";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "sphere.gltf") << gltfSphere();
+  std::ofstream(dir / "analytic.json")
+      << sphereScene(R"({"mesh": {"type": "sphere", "radius": 1}, "material": "plain"})");
+  std::ofstream(dir / "gltf.json")
+      << sphereScene(R"({"mesh": {"type": "gltf", "path": "sphere.gltf"}, "material": "plain"})");
+  std::ofstream(dir / "textured.json")
+      << sphereScene(R"({"mesh": {"type": "sphere", "radius": 1}, "material": "checkered"})");
+  const CommandResult run =
+      runShadelab("bench --quick --section sweeps --out " + (dir / "out").string() + " " +
+                  (dir / "analytic.json").string() + " " + (dir / "gltf.json").string() + " " +
+                  (dir / "textured.json").string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "out/results.json"));
+  ASSERT_EQ(j.at("rows").size(), 3u * (3 + 1 + 2) * 3);
+  const double disc = sphereDiscPixels(1.0, std::sqrt(0.36 + 3.2 * 3.2), 45.0, 240.0);
+  for (const auto &row : j.at("rows")) {
+    const std::string scene = row.at("scene");
+    EXPECT_EQ(row.at("reference"), scene == "analytic" ? "exact" : "raster-phong") << row.dump();
+    // Every row compares the sphere's disc, within 1% at 32×16 and finer (the mesh inside the
+    // sphere); the glTF mesh is 128×64 in every row.
+    if (scene == "gltf" || number(row, "segments") >= 32)
+      EXPECT_NEAR(number(row, "compared_pixels"), disc, 0.01 * disc) << row.dump();
+  }
+  const RowsByConfig rows = byConfiguration(j.at("rows"));
+
+  // The glTF sphere is the analytic one's 128×64 mesh, so its images are those of the analytic
+  // scene's 128×64 rows; only the reference differs, by Phong's error on that mesh against the
+  // exact sphere (the analytic 128×64 Phong row). So each method's error against raster-phong is
+  // the analytic row's, within that (the triangle inequality on RMSE over nearly the same pixels).
+  const auto &gltf = rows.at("gltf/tessellation/128/8");
+  const auto &analytic = rows.at("analytic/tessellation/128/8");
+  const double meshError = rmseOf(analytic.at("phong")); // 2.2e-4 measured
+  for (const char *m : {"flat", "gouraud"})              // 3e-6 apart measured
+    EXPECT_NEAR(rmseOf(gltf.at(m)), rmseOf(analytic.at(m)), meshError) << m;
+  // Phong against its own emulation: rasterisation and float rounding only (4e-6 measured on
+  // lavapipe); flat and Gouraud clearly above it.
+  EXPECT_LT(rmseOf(gltf.at("phong")), 1e-5);
+  EXPECT_GT(rmseOf(gltf.at("gouraud")), 10 * rmseOf(gltf.at("phong")));
+  EXPECT_GT(rmseOf(gltf.at("flat")), rmseOf(gltf.at("gouraud")));
+
+  // The textured sphere against a textured reference: at 128×64 Phong is within 2× of the 1.6e-4
+  // measured on lavapipe, a hundredth of its error against the untextured sphere (what main
+  // reported; 0.12), computed here from the two CPU references at the same row.
+  Result<Scene> textured = loadSceneFile(dir / "textured.json");
+  ASSERT_TRUE(textured.ok()) << textured.error().message;
+  const Scene finest = benchConfiguration(*textured, {128, 64, 4}, 320, 240, 8);
+  Scene untextured = finest;
+  for (Material &m : untextured.materials) m.texture.reset();
+  Result<ImageMetrics> againstUntextured =
+      compareImages(renderRasterReference(finest, {.shading = ShadingMethod::Phong}),
+                    renderExactReference(untextured).image, CompareMask::BothCovered);
+  ASSERT_TRUE(againstUntextured.ok()) << againstUntextured.error().message;
+  const double phongTextured = rmseOf(rows.at("textured/tessellation/128/8").at("phong"));
+  EXPECT_LT(phongTextured, 3.2e-4);
+  EXPECT_LT(phongTextured, 0.01 * againstUntextured->rmse) << againstUntextured->rmse;
+
+  std::ifstream md(dir / "out/report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("Reference: raster-phong ("), std::string::npos) << report;
+  EXPECT_NE(report.find("does not sample textures"), std::string::npos) << report;
+}
+
+// A row in which render and reference share no pixel has no error to report: bench stops with
+// one line naming the scene file and the row, and writes no results (on main: RMSE 0, exit 0).
+TEST(Bench, ARowThatComparesNoPixelIsAnErrorNamingTheSceneAndRow) {
+  const fs::path dir = fs::path(SHADELAB_TEST_OUTPUT_DIR) / "bench_no_pixels";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scene = dir / "behind.json";
+  std::ofstream(scene) << R"({"camera": {"position": [0, 0, 3], "target": [0, 0, 6]},
+    "lights": [{"type": "ambient", "ambient": [0.2, 0.2, 0.2]}],
+    "objects": [{"mesh": {"type": "sphere", "radius": 1}}]})";
+  const CommandResult run = runShadelab("bench --quick --section sweeps --out " +
+                                        (dir / "out").string() + " " + scene.string());
+  EXPECT_EQ(run.status, 1) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_NE(run.output.find(scene.string() + ": bench row tessellation, flat, 320x240, spheres "
+                                             "8x4, 8 lights: no pixel is covered by both"),
+            std::string::npos)
+      << run.output;
+  EXPECT_FALSE(fs::exists(dir / "out/results.json"));
+  EXPECT_TRUE(fs::is_empty(dir / "out/images"));
 }
 
 // A finite, positive number: what every time and ratio of the effects section must be.

@@ -37,6 +37,11 @@ def pareto(points):
     return front
 
 
+def reference_of(rows):
+    """The reference the rows were measured against ("exact" or "raster-phong"; one per scene)."""
+    return rows[0].get("reference", "exact") if rows else "exact"
+
+
 def figure_per_scene(scenes, title):
     fig, axes = plt.subplots(1, len(scenes), figsize=(6.4 * len(scenes), 4.8), squeeze=False)
     fig.suptitle(title)
@@ -63,7 +68,7 @@ def plot_error_vs_time(rows, scenes, device, out):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("GPU time per frame (ms, median)")
-        ax.set_ylabel("shading RMSE vs exact reference")
+        ax.set_ylabel(f"shading RMSE vs {reference_of(sel)} reference")
         w, h = (sel[0]["width"], sel[0]["height"]) if sel else (0, 0)
         ax.set_title(f"{scene}: {w}×{h}, {sel[0]['lights'] if sel else 0} point lights")
         ax.grid(True, which="both", alpha=0.3)
@@ -84,7 +89,7 @@ def plot_silhouette(rows, scenes, device, out):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("triangles")
-        ax.set_ylabel("pixels whose coverage differs from the exact reference")
+        ax.set_ylabel(f"pixels whose coverage differs from the {reference_of(sel)} reference")
         ax.set_title(scene)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
@@ -116,14 +121,15 @@ def plot_sweep(rows, scenes, device, out, sweep, xkey, xlabel, name, logx):
     plt.close(fig)
 
 
-def plot_images(scenes, out):
+def plot_images(rows, scenes, out):
     scene = scenes[0]
     images = os.path.join(out, "images")
     ref = os.path.join(images, f"{scene}_reference.png")
     if not os.path.exists(ref):
         return
     fig, axes = plt.subplots(2, 4, figsize=(16, 6.5))
-    fig.suptitle(f"{scene}: the base configuration; below, |error| against the exact reference "
+    reference = reference_of(rows_of(rows, scene, "tessellation"))
+    fig.suptitle(f"{scene}: the base configuration; below, |error| against the {reference} reference "
                  "(black 0, blue, green, yellow, red ≥ 0.1; magenta: coverage differs)")
     for col, m in enumerate(METHODS):
         axes[0][col].imshow(mpimg.imread(os.path.join(images, f"{scene}_{m}.png")))
@@ -131,7 +137,7 @@ def plot_images(scenes, out):
         axes[1][col].imshow(mpimg.imread(os.path.join(images, f"{scene}_{m}_error.png")))
         axes[1][col].set_title(f"{m} error")
     axes[0][3].imshow(mpimg.imread(ref))
-    axes[0][3].set_title("exact reference")
+    axes[0][3].set_title(f"{reference} reference")
     axes[1][3].axis("off")
     for ax in axes.flat:
         ax.set_xticks([])
@@ -159,7 +165,7 @@ def main():
                "time_vs_resolution.png", True)
     plot_sweep(rows, scenes, device, out, "lights", lambda r: r["lights"], "point lights", "time_vs_lights.png",
                False)
-    plot_images(scenes, out)
+    plot_images(rows, scenes, out)
     return 0
 
 

@@ -1,5 +1,6 @@
-// shadelab bench: accuracy against the exact reference and GPU time, per pipeline, across
-// tessellation, resolution and light count (engine/accuracy/accuracy_bench.h; docs/benchmarks.md).
+// shadelab bench: accuracy against a reference (the exact one where it can draw the scene, else the
+// raster reference's Phong) and GPU time, per pipeline, across tessellation, resolution and light
+// count (engine/accuracy/accuracy_bench.h; docs/benchmarks.md).
 #include <cstdio>
 
 #include "apps/shadelab/commands.h"
@@ -31,9 +32,12 @@ int runBenchCommand(const BenchCliOptions &o) {
   options.load = loadOptions(o.assetRoot);
   Result<BenchReport> report = runBench(options);
   if (!report) return fail(report.error().message);
-  std::printf("bench: %zu configurations and %zu effect rows on %s in %.0f s; results in %s "
-              "(report.md, results.json, results.csv, effects_*.csv, plots)\n",
-              report->rows.size(),
+  std::size_t raster = 0;
+  for (const BenchRow &row : report->rows) raster += row.reference != BenchReference::Exact;
+  std::printf("bench: %zu configurations (%zu against the raster-phong reference) and %zu effect "
+              "rows on %s in %.0f s; results in %s (report.md, results.json, results.csv, "
+              "effects_*.csv, plots)\n",
+              report->rows.size(), raster,
               report->effects.costs.size() + report->effects.unused.size() +
                   report->effects.pipelines.size() + report->effects.shadowResolutions.size() +
                   report->effects.msaa.size(),
@@ -44,7 +48,9 @@ int runBenchCommand(const BenchCliOptions &o) {
 void defineBenchOptions(CLI::App &cmd, BenchCliOptions &o) {
   cmd.add_option(
       "scenes", o.scenes,
-      "scene files (default: data/scenes/bench_sphere.json and data/scenes/default.json)");
+      "scene files or glTF models (default: data/scenes/bench_sphere.json and "
+      "data/scenes/default.json); each row's error is against the exact reference where it can "
+      "draw the scene, else the raster reference's Phong (docs/benchmarks.md)");
   cmd.add_option("--out", o.out,
                  "output folder (created): report.md, results.json, results.csv, *.png")
       ->capture_default_str();

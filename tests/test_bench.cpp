@@ -75,7 +75,8 @@ double sphereDiscPixels(double r, double d, double fovYDegrees, double height) {
   return 3.14159265358979 * radius * radius;
 }
 
-// results.json's rows by "scene/sweep/segments/lights" (one configuration) and method.
+// results.json's rows by "scene/sweep/segments/lights" and method: one configuration each in a
+// --quick run (its one resolution).
 using RowsByConfig = std::map<std::string, std::map<std::string, nlohmann::json>>;
 RowsByConfig byConfiguration(const nlohmann::json &rows) {
   RowsByConfig out;

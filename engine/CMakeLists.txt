@@ -102,12 +102,14 @@ add_dependencies(shadelab_render shadelab_shaders)
 shadelab_layer(check SOURCES checker.cpp LAYERS render reference image)
 
 # The accuracy-and-cost study behind `shadelab bench` (docs/benchmarks.md): each pipeline's error
-# against the exact reference and its GPU time. (The performance programs are benchmarks/.)
+# against a reference (the exact one where it can draw the scene) and its GPU time. (The performance
+# programs are benchmarks/.)
 shadelab_layer(accuracy SOURCES accuracy_bench.cpp sweeps.cpp effects.cpp bench_output.cpp
                LAYERS render reference io image
                PRIVATE_LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(shadelab_accuracy PRIVATE SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                     SHADELAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+                                                     SHADELAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+                                                     SHADELAB_VERSION="${PROJECT_VERSION}")
 # The plotting script travels beside the executables (found like the shaders).
 configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_bench.py ${CMAKE_BINARY_DIR}/bin/plot_bench.py COPYONLY)
 

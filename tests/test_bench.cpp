@@ -104,6 +104,11 @@ TEST(Bench, QuickRunWritesEveryOutputWithARowPerConfiguration) {
   std::ifstream in(dir / "results.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_FALSE(j.at("device").get<std::string>().empty());
+  // The build is the executable's version (on main it said 0.1.0 after the version was 0.2.0).
+  const std::string version = runShadelab("--version").output; // "shadelab X.Y.Z\n"
+  EXPECT_EQ(j.at("build").get<std::string>().rfind(version.substr(0, version.find('\n')) + ", ", 0),
+            0u)
+      << j.at("build") << " vs " << version;
   // --quick: 3 tessellations + 1 resolution + 2 light counts, × 3 methods, × 2 scenes.
   ASSERT_EQ(j.at("rows").size(), 2u * (3 + 1 + 2) * 3);
   for (const auto &row : j.at("rows")) {

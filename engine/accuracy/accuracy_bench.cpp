@@ -61,7 +61,7 @@ Result<BenchReport> runBench(const BenchOptions &o) {
   BenchReport report;
   report.device = gpu.context.chosen.name;
   report.driver = gpu.context.chosen.driver;
-  report.build = fmt::format("shadelab 0.1.0, {}", SHADELAB_BUILD_TYPE);
+  report.build = fmt::format("shadelab {}, {}", SHADELAB_VERSION, SHADELAB_BUILD_TYPE);
   const int warmup = o.quick ? 1 : o.warmup;
   Result<SweepResults> sweeps = runSweeps(
       gpu, *scenes,

@@ -137,7 +137,9 @@ TEST(Bench, QuickRunWritesEveryOutputWithARowPerConfiguration) {
   const double disc = sphereDiscPixels(1.0, std::sqrt(0.36 + 3.2 * 3.2), 45.0, 240.0);
   for (const auto &[method, row] : rows.at("bench_sphere/tessellation/128/8")) {
     EXPECT_NEAR(number(row, "compared_pixels"), disc, 60.0) << method;
-    if (method == "phong") EXPECT_LT(rmseOf(row), 3.2e-4);
+    if (method == "phong") {
+      EXPECT_LT(rmseOf(row), 3.2e-4);
+    }
   }
   std::ifstream csv(dir / "results.csv");
   std::size_t lines = 0;
@@ -211,8 +213,9 @@ TEST(Bench, EachRowIsMeasuredAgainstAReferenceThatDrawsItsScene) {
     EXPECT_EQ(row.at("reference"), scene == "analytic" ? "exact" : "raster-phong") << row.dump();
     // Every row compares the sphere's disc, within 1% at 32×16 and finer (the mesh inside the
     // sphere); the glTF mesh is 128×64 in every row.
-    if (scene == "gltf" || number(row, "segments") >= 32)
+    if (scene == "gltf" || number(row, "segments") >= 32) {
       EXPECT_NEAR(number(row, "compared_pixels"), disc, 0.01 * disc) << row.dump();
+    }
   }
   const RowsByConfig rows = byConfiguration(j.at("rows"));
 

@@ -15,7 +15,7 @@ void main() {
   GpuObject obj = objects[drawObject(push)];
   uint face = objectFirstFace(obj) + i;
   vec3 p = toWorldPoint(obj.model, vec3(faces[face].center));
-  vec3 n = toWorldNormal(obj.normalMatrix, vec3(faces[face].normal));
+  vec3 n = toWorldNormal(objectNormalMatrix(obj), vec3(faces[face].normal));
   GpuMaterial m = push.material;
   // Textured: one texel value per polygon, at the centroid's UV (the mean of the corners' UVs, or
   // the per-fragment mapping evaluated at the centroid), from the base level — a compute shader

@@ -14,12 +14,13 @@ layout(location = 0) out vec4 outColor;
 
 // Every vertex colour is ≥ 0, but rasteriser interpolation may undershoot 0 slightly where the
 // colours of a triangle differ by orders of magnitude (found by tests/test_hard_cases.cpp's random
-// scenes on lavapipe: −1e-4 of the triangle's range); the model is never negative.
+// scenes on lavapipe: −1e-4 of the triangle's range); the model is never negative
+// (clampInterpolatedColor, guards.h).
 void main() {
   if (textureMode == kTextureNone) {
-    outColor = vec4(max(vColor, vec3(0.0)), 1.0);
+    outColor = vec4(clampInterpolatedColor(vColor), 1.0);
   } else {
     vec3 texel = fragmentTexel(vUv, vProxy, vUvRow0, vUvRow1);
-    outColor = vec4(max(vColor, vec3(0.0)) * texel + max(vAdded, vec3(0.0)), 1.0);
+    outColor = vec4(clampInterpolatedColor(vColor) * texel + clampInterpolatedColor(vAdded), 1.0);
   }
 }

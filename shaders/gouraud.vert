@@ -18,7 +18,7 @@ layout(location = 5) flat out vec4 vUvRow1;
 void main() {
   GpuObject obj = objects[drawObject(push)];
   vec3 p = toWorldPoint(obj.model, inPosition);
-  vec3 n = toWorldNormal(obj.normalMatrix, inNormal);
+  vec3 n = toWorldNormal(objectNormalMatrix(obj), inNormal);
   if (textureMode == kTextureNone) {
     vColor = shadeSurface(push.material, p, n, vec3(frame.eye));
     vAdded = vec3(0.0);

@@ -17,7 +17,7 @@ layout(location = 5) flat out vec4 vUvRow1;
 void main() {
   GpuObject obj = objects[drawObject(push)];
   vPosition = toWorldPoint(obj.model, inPosition);
-  vNormal = toWorldNormal(obj.normalMatrix, inNormal);
+  vNormal = toWorldNormal(objectNormalMatrix(obj), inNormal);
   vUv = textureMode == kTextureMesh ? transformUv(obj.uvRow0, obj.uvRow1, inUv) : vec2(0.0);
   vProxy = textureMode == kTextureProxy ? vec3(obj.proxyFromObject * vec4(inPosition, 1.0))
                                         : vec3(0.0);

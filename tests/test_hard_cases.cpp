@@ -5,7 +5,6 @@
 // test_hard_detector.cpp (the NaN/Inf detector and the bound), test_hard_load_errors.cpp and
 // test_hard_random_scenes.cpp. GPU tests run on the default device (lavapipe in CI) with the
 // validation layer on; any message fails the test.
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -27,35 +26,35 @@ TEST_P(HardCaseFile, PassesWithGuardedPipelines) {
   o.keepImages = true;
   const CheckResult r = checkScene(session, loadHardScene(c.file), o);
   ASSERT_EQ(r.methods.size(), o.methods.size());
-  const bool lavapipe = context.chosen.name.find("llvmpipe") != std::string::npos;
+  // No case lists known failures any more (the last, Gouraud's undershoot, is fixed): every
+  // pipeline must pass, and a new known failure would have to be handled here first.
+  EXPECT_TRUE(c.knownFailures.empty()) << c.file;
   for (const MethodCheck &m : r.methods) {
     EXPECT_GT(m.scan.covered, 0u) << toString(m.method);
-    if (!c.knownToFail(m.method)) {
-      EXPECT_TRUE(m.passed()) << c.file << " (" << c.probes << "):\n  " << describe(m, o);
-    } else if (lavapipe) {
-      EXPECT_FALSE(m.passed()) << c.file << ": the known issue (" << c.knownIssue
-                               << ") no longer reproduces; remove it from hardCases()";
-    } else {
-      std::printf("%s: %s (known issue on lavapipe: %s)\n", c.file.c_str(), describe(m, o).c_str(),
-                  c.knownIssue.c_str());
-    }
+    EXPECT_TRUE(m.passed()) << c.file << " (" << c.probes << "):\n  " << describe(m, o);
   }
   if (!r.passed()) writeFailureImages(currentTestName(), r);
 }
 
-// The known issue is exactly what the case says: negative values, nothing else.
-TEST_F(GpuTest, GouraudSteepInterpolationFailsOnlyByNegatives) {
+// What gouraud.frag's clamp (clampInterpolatedColor) guards against, and nothing else: without
+// it the case fails by negative values only; with it, it passes.
+TEST_F(GpuTest, GouraudSteepInterpolationFailsOnlyByNegativesWithoutTheClamp) {
   const HardCase &c = hardCase("gouraud_steep_interpolation.json");
-  const CheckResult r = checkScene(session, loadHardScene(c.file), c.options);
-  const MethodCheck &m = methodResult(r, ShadingMethod::Gouraud);
-  EXPECT_EQ(m.scan.nan + m.scan.inf + m.aboveBound + m.aboveTolerance, 0u)
-      << describe(m, c.options);
-  if (!m.passed()) {
-    EXPECT_EQ(m.failures.size(), 1u) << describe(m, c.options);
-    EXPECT_GT(m.scan.negative, 0u);
-    // The error is small against the triangle's range (1.5e9) but flips the sign.
-    EXPECT_GT(m.scan.mostNegative, -1e6f);
-  }
+  CheckOptions o = c.options;
+  o.methods = {ShadingMethod::Gouraud};
+  o.naive = gpu::kNaiveNoInterpolantClamp;
+  const Scene scene = loadHardScene(c.file);
+  const MethodCheck naive = methodResult(checkScene(session, scene, o), ShadingMethod::Gouraud);
+  EXPECT_EQ(naive.scan.nan + naive.scan.inf + naive.aboveBound + naive.aboveTolerance, 0u)
+      << describe(naive, o);
+  EXPECT_EQ(naive.failures.size(), 1u) << describe(naive, o);
+  EXPECT_GT(naive.scan.negative, 0u) << describe(naive, o);
+  // The error is small against the triangle's range (1.5e9) but flips the sign.
+  EXPECT_GT(naive.scan.mostNegative, -1e6f) << describe(naive, o);
+  o.naive = 0;
+  const MethodCheck guarded = methodResult(checkScene(session, scene, o), ShadingMethod::Gouraud);
+  EXPECT_TRUE(guarded.passed()) << describe(guarded, o);
+  EXPECT_EQ(guarded.scan.negative, 0u) << describe(guarded, o);
 }
 
 std::vector<std::string> hardCaseFiles() {

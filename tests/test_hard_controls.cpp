@@ -33,8 +33,7 @@ TEST_P(NegativeControl, NaiveVariantFails) {
 std::vector<NegativeControlCase> negativeControlCases() {
   std::vector<NegativeControlCase> cases;
   for (const HardCase &c : hardCases())
-    for (std::uint32_t bit : {gpu::kNaiveUnguardedPow, gpu::kNaiveNoRenormalize,
-                              gpu::kNaiveNoDistanceClamp, gpu::kNaiveHalfRangeAngle})
+    for (std::uint32_t bit = 1; bit != 0; bit <<= 1)
       if (c.catches & bit) cases.push_back({c.file, bit});
   return cases;
 }

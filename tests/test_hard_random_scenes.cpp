@@ -227,12 +227,6 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
   SCOPED_TRACE(fmt::format("SHADELAB_FUZZ_SEED={}", seed));
   SceneFuzzer fuzzer(seed);
   constexpr int kScenes = 200;
-  // Gouraud's interpolation makes a pixel slightly negative in about 1 of 300 random scenes on
-  // lavapipe (the known issue of gouraud_steep_interpolation.json, found by this test): counted
-  // and printed while that entry stands, failed once it is removed.
-  const bool gouraudNegativesKnown =
-      hardCase("gouraud_steep_interpolation.json").knownToFail(ShadingMethod::Gouraud);
-  std::size_t knownIssueRenders = 0;
   int failures = 0;
   std::size_t covered = 0, renders = 0;
   for (int i = 0; i < kScenes && failures < 3; ++i) {
@@ -242,18 +236,13 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
     CheckOptions o;
     o.compare = false; // degenerate lights make the reference comparison meaningless at spots
     const CheckResult r = checkScene(session, *scene, o);
+    // Gouraud's interpolation once made a pixel slightly negative in about 1 of 300 of these
+    // scenes (found here; gouraud_steep_interpolation.json, fixed by gouraud.frag's clamp).
     bool passed = true;
     for (const MethodCheck &m : r.methods) {
       covered += m.scan.covered;
       ++renders;
-      if (m.passed()) continue;
-      const bool onlyNegatives = m.scan.nan + m.scan.inf + m.aboveBound == 0;
-      if (gouraudNegativesKnown && m.method == ShadingMethod::Gouraud && onlyNegatives) {
-        ++knownIssueRenders;
-        std::printf("known issue (seed %u, scene %d): %s\n", seed, i, describe(m, o).c_str());
-        continue;
-      }
-      passed = false;
+      passed = passed && m.passed();
     }
     if (!passed) {
       ++failures;
@@ -263,10 +252,8 @@ TEST_F(GpuTest, RandomValidScenesAreFiniteAndWithinTheBound) {
                     << "):" << describeAll(r, o);
     }
   }
-  std::printf("seed %u: %zu renders, %.0f covered pixels per render on average, %zu with the "
-              "known Gouraud issue\n",
-              seed, renders, double(covered) / double(std::max<std::size_t>(renders, 1)),
-              knownIssueRenders);
+  std::printf("seed %u: %zu renders, %.0f covered pixels per render on average\n", seed, renders,
+              double(covered) / double(std::max<std::size_t>(renders, 1)));
   EXPECT_GT(covered, renders * 64 * 64 / 20) << "the random scenes are mostly empty";
   if (failures) std::printf("rerun with SHADELAB_FUZZ_SEED=%u\n", seed);
 }

@@ -502,7 +502,7 @@ TEST(SceneWriter, SharedGltfModelsRoundTrip) {
                            "assimp/BoxTextured-glTF-Binary/BoxTextured.glb",
                            "assimp/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}) {
     SCOPED_TRACE(file);
-    if (!fs::exists(data / file)) continue;
+    ASSERT_TRUE(fs::exists(data / file)) << "missing test data (tests/data): " << file;
     Result<Scene> scene = loadSceneOrModel(data / file);
     ASSERT_TRUE(scene.ok()) << scene.error().message;
     expectRoundTrip(*scene, dir / (fs::path(file).stem().string() + ".json"));

@@ -398,7 +398,7 @@ std::vector<HardCase> makeHardCases() {
     o.stepMask = 0.25f; // α ≤ 1e-4: the specular term jumps by ks·Is = 1 at r·o = 0
     // α = 1e4: pow's allowed relative error is ~3.3e-7·α = 3.3e-3 at the highlight's centre.
     o.tolerance = 4e-3f;
-    add("shininess_extremes.json", "α = 0, 1e-4 and 1e4", o);
+    add("shininess_extremes.json", "α = 0, 1e-4 and 1e4", o, gpu::kNaiveUnguardedPow);
   }
   {
     CheckOptions o = caseOptions(0.0f);
@@ -432,7 +432,7 @@ std::vector<HardCase> makeHardCases() {
   }
   add("hdr.json", "Id = Is = 1e4", caseOptions(2e-3f));
   add("nonuniform_scale.json", "sphere scaled (4, 1, 0.25): inverse-transpose normals",
-      caseOptions(2e-3f));
+      caseOptions(2e-3f), gpu::kNaiveModelMatrixNormals);
   add("mirrored.json", "scale (−1, 1, 1): winding and normals", caseOptions(2e-3f));
   {
     // Texture sampling: the GPU filters with 8 sub-texel bits and approximates the LOD; a few
@@ -456,7 +456,7 @@ std::vector<HardCase> makeHardCases() {
   }
   add("gouraud_steep_interpolation.json",
       "Gouraud across a triangle whose vertex values span 0 … 1.5e9 (found by the fuzzer)",
-      caseOptions(2e-3f));
+      caseOptions(2e-3f), gpu::kNaiveNoInterpolantClamp);
   return cases;
 }
 

@@ -19,12 +19,14 @@ layout(constant_id = kSpecNaive) const uint naiveFlags = 0u;
 #define clampAttenuationDenominator guardedAttenuationDenominator
 #define clampLightDistance2 guardedLightDistance2
 #define renormalizeInterpolated guardedRenormalizeInterpolated
+#define clampInterpolatedColor guardedClampInterpolatedColor
 #include "shadelab/guards.h"
 #undef specularPower
 #undef facingSelect
 #undef clampAttenuationDenominator
 #undef clampLightDistance2
 #undef renormalizeInterpolated
+#undef clampInterpolatedColor
 
 // kNaiveUnguardedPow, the textbook form: pow of any base (NaN for r·o < 0), and a light behind
 // the surface is not selected away, so its specular term reaches the unlit side.
@@ -53,6 +55,21 @@ float clampLightDistance2(float d2) {
 vec3 renormalizeInterpolated(vec3 interpolated, vec3 fallback) {
   if ((naiveFlags & kNaiveNoRenormalize) != 0u) return interpolated;
   return guardedRenormalizeInterpolated(interpolated, fallback);
+}
+
+// kNaiveNoInterpolantClamp: Gouraud's interpolated colour as the rasteriser returns it, which
+// undershoots 0 across a triangle whose vertex colours span orders of magnitude.
+vec3 clampInterpolatedColor(vec3 c) {
+  if ((naiveFlags & kNaiveNoInterpolantClamp) != 0u) return c;
+  return guardedClampInterpolatedColor(c);
+}
+
+// kNaiveModelMatrixNormals: normals taken to world space by the model matrix itself, which keeps
+// them perpendicular to the surface only under rotations and uniform scales (frame.glsl has the
+// production objectNormalMatrix).
+mat4 objectNormalMatrix(GpuObject obj) {
+  if ((naiveFlags & kNaiveModelMatrixNormals) != 0u) return obj.model;
+  return obj.normalMatrix;
 }
 
 // kNaiveHalfRangeAngle, fragment stages only (texture.glsl; flat shading's compute pass keeps the

@@ -14,5 +14,7 @@ const uint kNaiveUnguardedPow = 1u;    // pow(r·o, α) with no clamp, and no se
 const uint kNaiveNoRenormalize = 2u;   // Phong: the interpolated normal used as it is
 const uint kNaiveNoDistanceClamp = 4u; // attenuation: no minimum distance, no denominator clamp
 const uint kNaiveHalfRangeAngle = 8u;  // per-fragment mapping: the lecture's u = acos(x/r)/2π
+const uint kNaiveNoInterpolantClamp = 16u; // Gouraud: the interpolated colour as it is (may be < 0)
+const uint kNaiveModelMatrixNormals = 32u; // normals by the model matrix, not its inverse-transpose
 
 #endif

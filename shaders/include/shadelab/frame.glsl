@@ -71,6 +71,10 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 // again, with the checker's negative-control switches (test-only, docs/robustness.md).
 #ifdef SL_NEGATIVE_CONTROLS
 #include "controls/negative_controls.glsl"
+#else
+// The matrix that takes obj's normals to world space (surface.h toWorldNormal): the
+// inverse-transpose of the model matrix, which the negative controls can swap for the model.
+mat4 objectNormalMatrix(GpuObject obj) { return obj.normalMatrix; }
 #endif
 #include "shadelab/lighting.h"
 #include "shadelab/surface.h"

@@ -62,6 +62,11 @@ SL_FN real clampLightDistance2(real d2) {
   return max(d2, kMinLightDistance * kMinLightDistance);
 }
 
+// A colour interpolated across a triangle from non-negative vertex colours (Gouraud), clamped to
+// the range its exact value has: the rasteriser's interpolation is not a convex combination in
+// float and undershoots 0 across steep triangles (docs/robustness.md, "Found").
+SL_FN vec3 clampInterpolatedColor(vec3 c) { return max(c, vec3(real(0))); }
+
 // The interpolated normal renormalised, or `fallback` where interpolation cancels it.
 SL_FN vec3 renormalizeInterpolated(vec3 interpolated, vec3 fallback) {
   return safeNormalize(interpolated, fallback);

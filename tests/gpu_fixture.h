@@ -2,6 +2,8 @@
 // Shared by the GPU tests: a session (render/gpu_session.h) with the validation layer on (any
 // message fails the test), and helpers that render a scene into an RGBA32F target and compare it
 // with the CPU reference, writing a diff image when they differ.
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -80,6 +82,52 @@ inline std::string currentTestName() {
   for (char &ch : n)
     if (ch == '/') ch = '_';
   return n;
+}
+
+// Pixels the reference covers that have an uncovered 8-neighbour (or lie on the image border):
+// the edge mask of compareWithReference (EdgeMargin::AroundB), counted here on its own.
+inline std::size_t referenceEdgePixels(const ImageF &ref) {
+  std::size_t edges = 0;
+  for (std::uint32_t y = 0; y < ref.height; ++y)
+    for (std::uint32_t x = 0; x < ref.width; ++x) {
+      if (ref.at(x, y).a <= 0.5f) continue;
+      bool edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = int(x) + dx, ny = int(y) + dy;
+          edge = edge || nx < 0 || ny < 0 || nx >= int(ref.width) || ny >= int(ref.height) ||
+                 ref.at(nx, ny).a <= 0.5f;
+        }
+      edges += edge;
+    }
+  return edges;
+}
+
+// Every pixel both images cover is compared except the reference's silhouette edge (within one
+// pixel of a pixel it does not cover: there the two rasterisers' sub-pixel placement decides
+// coverage). The error of every compared pixel must be within `tolerance`, except for at most
+// `maxDiffFraction` of them. Pixels covered in one image only: Vulkan requires at least 4
+// sub-pixel bits, so a vertex may move by up to 1/32 pixel and a pixel whose centre lies that
+// close to a silhouette may flip — about one edge pixel in 16 (lavapipe, with 8 bits, measures 0
+// in every test here). Prints what it measured.
+inline void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float tolerance,
+                                   double maxDiffFraction = 0.0) {
+  const ImageMetrics c = compareWithReference(gpu, ref, tolerance);
+  const std::size_t covered =
+      std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
+  const std::size_t edges = referenceEdgePixels(ref);
+  std::printf("compared %zu of %zu covered pixels (%zu on the edge, %zu left out); max error "
+              "%.3g, %zu above %g; coverage differs at %zu\n",
+              c.compared, covered, edges, c.excluded, c.maxAbs, c.aboveTolerance, tolerance,
+              c.coverageMismatch);
+  const bool ok = c.excluded <= edges && c.compared + c.excluded + c.coverageMismatch >= covered &&
+                  c.aboveTolerance <= std::size_t(maxDiffFraction * double(c.compared)) &&
+                  c.coverageMismatch <= std::max<std::size_t>(2, edges / 16);
+  EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels ("
+                  << c.excluded << " left out, " << edges << " on the edge); max error " << c.maxAbs
+                  << ", " << c.aboveTolerance << " above " << tolerance << "; coverage differs at "
+                  << c.coverageMismatch;
+  if (!ok) writeDiffImages(currentTestName(), gpu, ref);
 }
 
 } // namespace sl::test

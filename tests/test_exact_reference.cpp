@@ -5,6 +5,7 @@
 // determinism across thread counts.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include <glm/glm.hpp>
 
+#include "image/metrics.h"
 #include "reference/exact_reference.h"
 #include "reference/raster_reference.h"
 #include "shading/lighting.h"
@@ -488,6 +490,23 @@ Stats compare(const ImageF &a, const ImageF &b) {
   return s;
 }
 
+// Pixels whose 8-neighbourhood in `image` changes by more than `step` in a channel: depth edges
+// inside a silhouette (the torus hiding its own far side) and creases (the cone's rim), where a
+// sub-pixel difference in placement moves the step by a pixel.
+std::vector<bool> stepPixels(const ImageF &image, float step) {
+  std::vector<bool> out(image.pixels.size(), false);
+  for (std::uint32_t y = 0; y < image.height; ++y)
+    for (std::uint32_t x = 0; x < image.width; ++x)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = int(x) + dx, ny = int(y) + dy;
+          if (nx < 0 || ny < 0 || nx >= int(image.width) || ny >= int(image.height)) continue;
+          const glm::vec4 d = glm::abs(image.at(x, y) - image.at(nx, ny));
+          if (std::max({d.r, d.g, d.b}) > step) out[std::size_t(y) * image.width + x] = true;
+        }
+  return out;
+}
+
 // The analytic surfaces against the same primitives tessellated finely and rasterised (Phong):
 // the two may differ only by the tessellation, so intersection, normals and culling agree.
 TEST(ExactReference, MatchesFinelyTessellatedRasterReference) {
@@ -515,6 +534,18 @@ TEST(ExactReference, MatchesFinelyTessellatedRasterReference) {
     EXPECT_GT(coveredCount(exact), 2000u);
     // Seen: mean 1e-7 (cube, plane) to 5e-5 (cone), at most 1 pixel of coverage apart.
     EXPECT_LT(s.meanAbs, 1e-3);
+    // The largest difference inside the silhouettes, away from steps (a pixel of either image's
+    // edge and of every step in the exact image left out).
+    const std::vector<bool> steps = stepPixels(exact, 0.1f);
+    Result<ImageMetrics> inside = compareImages(
+        exact, raster,
+        {.mask = CompareMask::BothCovered, .edges = EdgeMargin::AroundEither, .exclude = &steps});
+    ASSERT_TRUE(inside.ok());
+    std::printf("%s: mean %.3g, max %.3g at (%u, %u) over %zu interior pixels (%zu left out)\n",
+                toString(m.type), s.meanAbs, inside->maxAbs, inside->worstX, inside->worstY,
+                inside->compared, inside->excluded);
+    // Seen (max): 2.7e-4 (torus), 9.9e-5 (sphere) and less, but 4.0e-3 for the cone: 2× those.
+    EXPECT_LT(inside->maxAbs, m.type == MeshType::Cone ? 8e-3 : 5.5e-4);
     EXPECT_LE(s.coverageOff, 8u);
     EXPECT_TRUE(allFiniteAndNonNegative(exact));
   }

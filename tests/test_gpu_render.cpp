@@ -24,9 +24,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// GPU and CPU run the same float formulas; differences come from FMA contraction, pow/inversesqrt
-// approximations (Vulkan allows ~3 ulp and 2^-21 relative) and barycentric rounding.
-constexpr float kTolerance = 2e-3f;
+// GPU and CPU run the same float formulas; differences come from FMA contraction, the built-ins'
+// approximations and, for interpolated pipelines, where the rasteriser samples a triangle.
+//
+// Flat shading interpolates nothing (one colour per face, from the compute pass), so Vulkan's
+// precision rules bound it on any device: inversesqrt within 2 ulp, exp2/log2 within 3 ulp and
+// log2 within 2^-21 absolute, so a run-time pow(b, α) within ln2·α·2^-21 relative (7.9e-6 at
+// α = 24; integer α is compiled to multiplies, exact to a few ulp), on values ≤ 1.3: 1e-5 covers
+// it with room. lavapipe measures 1.2e-7.
+constexpr float kFlatTolerance = 1e-5f;
+// Gouraud and Phong also interpolate, and Vulkan sets no precision for interpolation (only at
+// least 4 sub-pixel bits for vertex positions), so there is no device-independent bound: this is
+// about 2× the largest difference measured on lavapipe (1.4e-4, Gouraud and Phong on the 24×12 and
+// 32×16 spheres, α = 24); a device that interpolates less precisely shows here first.
+constexpr float kInterpolatedTolerance = 3e-4f;
+
+float toleranceFor(ShadingMethod m) {
+  return m == ShadingMethod::Flat ? kFlatTolerance : kInterpolatedTolerance;
+}
 
 Scene baseScene(std::uint32_t size = 128) {
   Scene s;
@@ -91,20 +106,6 @@ Light light(const std::string &type) {
   return l;
 }
 
-void expectMatchesReference(const ImageF &gpu, const ImageF &ref, float tolerance,
-                            double maxDiffFraction = 0.002) {
-  const ImageMetrics c = compareWithReference(gpu, ref, tolerance);
-  const std::size_t covered =
-      std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
-  const bool ok = c.compared > covered / 2 &&
-                  c.aboveTolerance <= std::size_t(maxDiffFraction * c.compared) &&
-                  c.coverageMismatch <= std::max<std::size_t>(8, covered / 50);
-  EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error "
-                  << c.maxAbs << ", " << c.aboveTolerance << " above " << tolerance
-                  << "; coverage differs at " << c.coverageMismatch;
-  if (!ok) writeDiffImages(currentTestName(), gpu, ref);
-}
-
 // --- the lecture's worked diffuse example -------------------------------------------------------
 
 class LectureExample : public GpuTest, public ::testing::WithParamInterface<ShadingMethod> {};
@@ -146,7 +147,7 @@ TEST_P(MatchesReference, WithinTolerance) {
   s.lights = {ambientLight(), light(p.light)};
   const ImageF gpu = render(s, {.shading = p.method});
   const ImageF ref = renderRasterReference(s, {.shading = p.method});
-  expectMatchesReference(gpu, ref, kTolerance);
+  expectMatchesReference(gpu, ref, toleranceFor(p.method));
 }
 
 std::vector<ReferenceCase> referenceCases() {
@@ -179,7 +180,8 @@ TEST_F(GpuTest, MixedScenePerObjectMethodsAndBlinnMatchReference) {
   }
   s.objects.push_back(planeObject());
   s.lights = {ambientLight(), light("point"), light("directional"), light("spot")};
-  expectMatchesReference(render(s), renderRasterReference(s), kTolerance);
+  // Blinn α = 64 on 16×8 spheres has the steepest highlights here: 2.2e-4 measured, so 2× that.
+  expectMatchesReference(render(s), renderRasterReference(s), 5e-4f);
 }
 
 TEST_F(GpuTest, NonUniformAndMirroredTransformsMatchReference) {
@@ -196,7 +198,7 @@ TEST_F(GpuTest, NonUniformAndMirroredTransformsMatchReference) {
   for (ShadingMethod m : kAllShadingMethods) {
     SCOPED_TRACE(toString(m));
     expectMatchesReference(render(s, {.shading = m}), renderRasterReference(s, {.shading = m}),
-                           kTolerance);
+                           toleranceFor(m));
   }
 }
 
@@ -232,8 +234,9 @@ TEST_F(GpuTest, FlatTrianglesAreUniformAndIndependentOfVertexOrder) {
     if (p.a > 0.5f) gpuColours.insert({p.r, p.g, p.b});
   EXPECT_LE(gpuColours.size(), mesh.triangleCount())
       << "flat image has more colours than triangles";
-  expectMatchesReference(a, ref, 1e-4f,
-                         0.03); // edge pixels may belong to the neighbouring triangle
+  // A pixel centre exactly on a shared edge goes to whichever triangle the device's tie-break
+  // rule picks (lavapipe and the reference agree: 0 of 5210 pixels measured).
+  expectMatchesReference(a, ref, kFlatTolerance, 0.002);
 }
 
 // --- Gouraud misses the highlight that Phong finds ----------------------------------------------
@@ -424,6 +427,7 @@ struct EnvironmentCase {
   const char *name;
   float reflect, refract, ior;
   bool fresnel;
+  float tolerance;  // Gouraud and Phong against the raster reference: 2× the measured maximum
   double rmseBound; // against the exact reference: total internal reflection switches colour at
                     // the critical angle, a step that the tessellated normals place slightly off
 };
@@ -439,7 +443,8 @@ TEST_P(EnvironmentEffects, MatchReferencesAndStayFinite) {
     SCOPED_TRACE(toString(m));
     const ImageF gpu = render(s, {.shading = m});
     for (const glm::vec4 &px : gpu.pixels) ASSERT_TRUE(std::isfinite(px.r + px.g + px.b + px.a));
-    expectMatchesReference(gpu, renderRasterReference(s, {.shading = m}), kTolerance, 0.01);
+    expectMatchesReference(gpu, renderRasterReference(s, {.shading = m}),
+                           m == ShadingMethod::Flat ? kFlatTolerance : p.tolerance);
     if (m == ShadingMethod::Phong) {
       Result<ImageMetrics> e =
           compareImages(gpu, renderExactReference(s).image, CompareMask::BothCovered);
@@ -451,9 +456,12 @@ TEST_P(EnvironmentEffects, MatchReferencesAndStayFinite) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sky, EnvironmentEffects,
-    ::testing::Values(EnvironmentCase{"mirror", 1.0f, 0.0f, 1.5f, false, 5e-3},
-                      EnvironmentCase{"fresnel_glass", 1.0f, 0.8f, 1.5f, true, 5e-3},
-                      EnvironmentCase{"total_internal_reflection", 0.0f, 1.0f, 0.6f, false, 3e-2}),
+    // Measured maxima (Gouraud, Phong): mirror 1.9e-4, glass 4.0e-5 (the general tolerance),
+    // total internal reflection 5.4e-4 (the sky's colour jumps at the critical angle).
+    ::testing::Values(
+        EnvironmentCase{"mirror", 1.0f, 0.0f, 1.5f, false, 4e-4f, 5e-3},
+        EnvironmentCase{"fresnel_glass", 1.0f, 0.8f, 1.5f, true, kInterpolatedTolerance, 5e-3},
+        EnvironmentCase{"total_internal_reflection", 0.0f, 1.0f, 0.6f, false, 1.1e-3f, 3e-2}),
     [](const auto &info) { return std::string(info.param.name); });
 
 TEST_F(GpuTest, SkyIsTheBackgroundAndOnlyWhereNothingIs) {
@@ -532,7 +540,9 @@ TEST_F(GpuTest, IntegerShininessCompiledInMatchesPowAtRunTime) {
         for (int c = 0; c < 3; ++c)
           worst = std::max(worst, std::abs(compiled.pixels[i][c] - runTime.pixels[i][c]));
       EXPECT_LE(worst, 2e-5f) << toString(m) << " alpha " << alpha;
-      expectMatchesReference(compiled, renderRasterReference(s, {.shading = m}), kTolerance);
+      // α = 200 is the sharpest highlight here: 4.0e-4 measured in Phong, so 2× that.
+      expectMatchesReference(compiled, renderRasterReference(s, {.shading = m}),
+                             alpha > 100.0f && m != ShadingMethod::Flat ? 8e-4f : toleranceFor(m));
     }
   }
 }

@@ -68,16 +68,9 @@ Scene texturedScene(TextureRef texture, MeshType mesh) {
 
 void expectTexturedMatch(const ImageF &gpu, const ImageF &ref, float tolerance = kTextureTolerance,
                          double fraction = kTextureOutlierFraction) {
-  const ImageMetrics c = compareWithReference(gpu, ref, tolerance);
-  const std::size_t covered =
-      std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; });
-  const bool ok = covered > 500 && c.compared > covered / 2 &&
-                  c.aboveTolerance <= std::size_t(fraction * double(c.compared)) &&
-                  c.coverageMismatch <= std::max<std::size_t>(8, covered / 50);
-  EXPECT_TRUE(ok) << "compared " << c.compared << " of " << covered << " covered pixels; max error "
-                  << c.maxAbs << ", " << c.aboveTolerance << " above " << tolerance
-                  << "; coverage differs at " << c.coverageMismatch;
-  if (!ok) writeDiffImages(currentTestName(), gpu, ref);
+  EXPECT_GT(std::count_if(ref.pixels.begin(), ref.pixels.end(), [](auto p) { return p.a > 0.5f; }),
+            500);
+  expectMatchesReference(gpu, ref, tolerance, fraction);
 }
 
 struct TextureCase {

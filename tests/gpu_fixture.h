@@ -17,6 +17,7 @@
 #include "reference/raster_reference.h"
 #include "render/gpu_session.h"
 #include "render/render_frame.h"
+#include "scene/transform.h"
 
 namespace sl::test {
 
@@ -74,6 +75,22 @@ inline void writeDiffImages(const std::string &name, const ImageF &gpu, const Im
   (void)writeImage(dir / (name + "_gpu.exr"), gpu);
   (void)writeImage(dir / (name + "_ref.exr"), ref);
   (void)writeImage(dir / (name + "_diff.exr"), diff);
+}
+
+// The world-space ray through the centre of pixel (x, y) of a rendered image, from the near plane.
+struct Ray {
+  glm::dvec3 origin, direction;
+};
+
+inline Ray pixelRay(const Scene &s, int x, int y) {
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(
+      projectionMatrix(s.camera, float(s.output.width) / s.output.height) * viewMatrix(s.camera)));
+  const double ndcX = (x + 0.5) / s.output.width * 2.0 - 1.0;
+  const double ndcY = (y + 0.5) / s.output.height * 2.0 - 1.0;
+  const glm::dvec4 n = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0),
+                   f = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+  const glm::dvec3 a = glm::dvec3(n) / n.w, b = glm::dvec3(f) / f.w;
+  return {a, glm::normalize(b - a)};
 }
 
 inline std::string currentTestName() {

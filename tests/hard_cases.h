@@ -7,7 +7,6 @@
 #include "check/checker.h"
 #include "gpu_fixture.h"
 #include "io/scene_loader.h"
-#include "scene/transform.h"
 
 namespace sl::test {
 
@@ -46,22 +45,6 @@ inline const MethodCheck &methodResult(const CheckResult &r, ShadingMethod metho
   ADD_FAILURE() << "no result for " << toString(method);
   static const MethodCheck none{};
   return none;
-}
-
-// The world-space ray through the centre of pixel (x, y), from the near plane.
-struct Ray {
-  glm::dvec3 origin, direction;
-};
-
-inline Ray pixelRay(const Scene &s, int x, int y) {
-  const glm::dmat4 inv = glm::inverse(glm::dmat4(
-      projectionMatrix(s.camera, float(s.output.width) / s.output.height) * viewMatrix(s.camera)));
-  const double ndcX = (x + 0.5) / s.output.width * 2.0 - 1.0;
-  const double ndcY = (y + 0.5) / s.output.height * 2.0 - 1.0;
-  const glm::dvec4 n = inv * glm::dvec4(ndcX, ndcY, 0.0, 1.0),
-                   f = inv * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
-  const glm::dvec3 a = glm::dvec3(n) / n.w, b = glm::dvec3(f) / f.w;
-  return {a, glm::normalize(b - a)};
 }
 
 // A test-name-safe version of a file name: every character but letters and digits becomes '_'.

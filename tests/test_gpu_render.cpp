@@ -464,6 +464,62 @@ INSTANTIATE_TEST_SUITE_P(
         EnvironmentCase{"total_internal_reflection", 0.0f, 1.0f, 0.6f, false, 1.1e-3f, 3e-2}),
     [](const auto &info) { return std::string(info.param.name); });
 
+// A mirror sphere under a sky that reads out the reflected ray's height (horizon 0, zenith red,
+// ground green: red − green = r.y), no lights: each pixel shows r.y, with r = d − 2(d·n)n for the
+// eye ray d and the sphere's normal n at its hit, both written out here (ray-sphere quadratic),
+// not through the renderer's headers. Down the centre column the reflection crosses the horizon
+// (r.y = 0) where the closed form puts it.
+TEST_F(GpuTest, MirrorSphereReflectsTheHorizonWhereTheClosedFormPutsIt) {
+  Scene s = environmentScene(1.0f, 0.0f, 1.5f, false);
+  s.environment.horizon = {0.0f, 0.0f, 0.0f};
+  s.environment.zenith = {1.0f, 0.0f, 0.0f};
+  s.environment.ground = {0.0f, 1.0f, 0.0f};
+  s.materials[0].ambient = s.materials[0].diffuse = s.materials[0].specular = glm::vec3(0.0f);
+  s.lights.clear();
+  s.objects[0].mesh.segments = 256; // normals within ~1e-4 of the sphere's
+  s.objects[0].mesh.rings = 128;
+  const ImageF img = render(s, {.shading = ShadingMethod::Phong});
+  const int x = int(s.output.width) / 2;
+  std::vector<std::pair<double, double>> column; // (GPU, closed form) r.y of covered pixels
+  double worst = 0.0;
+  for (int y = 0; y < int(s.output.height); ++y) {
+    const Ray ray = pixelRay(s, x, y);
+    // |o + t·d|² = 1 for the unit sphere at the origin: t² + 2(o·d)t + |o|² − 1 = 0.
+    const double b = glm::dot(ray.origin, ray.direction);
+    const double disc = b * b - (glm::dot(ray.origin, ray.origin) - 1.0);
+    const glm::vec4 px = img.at(x, y);
+    if (disc <= 0.0 || px.a < 0.5f) continue;
+    const glm::dvec3 n = ray.origin + (-b - std::sqrt(disc)) * ray.direction;
+    const glm::dvec3 r = ray.direction - 2.0 * glm::dot(ray.direction, n) * n;
+    column.push_back({double(px.r) - double(px.g), r.y});
+    // Away from the silhouette, where the normal turns fastest across a pixel.
+    if (disc > 0.05) worst = std::max(worst, std::abs(column.back().first - r.y));
+  }
+  auto crossings = [&](bool gpu) {
+    int n = 0;
+    for (std::size_t i = 1; i < column.size(); ++i) {
+      const double a = gpu ? column[i - 1].first : column[i - 1].second;
+      const double c = gpu ? column[i].first : column[i].second;
+      n += (a > 0.0) != (c > 0.0);
+    }
+    return n;
+  };
+  std::size_t expectedRow = 0, seenRow = 0;
+  for (std::size_t i = 1; i < column.size(); ++i) {
+    if ((column[i - 1].second > 0.0) != (column[i].second > 0.0)) expectedRow = i;
+    if ((column[i - 1].first > 0.0) != (column[i].first > 0.0)) seenRow = i;
+  }
+  std::printf("mirror sphere: %zu covered rows, r.y within %.3g of the closed form; the horizon "
+              "at covered row %zu (closed form %zu)\n",
+              column.size(), worst, seenRow, expectedRow);
+  EXPECT_GT(column.size(), 40u);
+  EXPECT_EQ(crossings(false), 1);
+  EXPECT_EQ(crossings(true), 1);
+  EXPECT_EQ(seenRow, expectedRow);
+  EXPECT_LT(worst, 1e-3); // 2× the 4.5e-4 measured (Phong on a 256×128 sphere, lavapipe)
+  EXPECT_LT(worst, 1e-2);
+}
+
 TEST_F(GpuTest, SkyIsTheBackgroundAndOnlyWhereNothingIs) {
   Scene s = environmentScene(0.0f, 0.0f, 1.5f, false);
   const ImageF gpu = render(s);

@@ -51,6 +51,7 @@ set_source_files_properties(image/png_encoder.cpp PROPERTIES
 # Plain data: the scene, meshes, transforms, procedural primitives, two-stage mapping.
 shadelab_layer(scene
   SOURCES scene.cpp mesh.cpp primitives.cpp transform.cpp object_mesh.cpp mapping.cpp
+          scene_warnings.cpp
   LAYERS core abi)
 
 # Texture images: decoding (OpenImageIO; PNG through image/png_decoder), procedural patterns,
@@ -70,8 +71,8 @@ shadelab_layer(io
           scene_loader.cpp scene_values.cpp scene_lights.cpp scene_materials.cpp scene_objects.cpp
           scene_environment.cpp scene_writer.cpp
           gltf_import.cpp gltf_budget.cpp gltf_messages.cpp gltf_json.cpp gltf_container.cpp gltf_schema.cpp
-          gltf_files.cpp gltf_accessors.cpp gltf_meshes.cpp gltf_materials.cpp gltf_nodes.cpp
-          gltf_scene.cpp
+          gltf_files.cpp gltf_ignored.cpp gltf_accessors.cpp gltf_meshes.cpp gltf_materials.cpp
+          gltf_nodes.cpp gltf_scene.cpp
   LAYERS shading LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS TinyGLTF::TinyGLTF)
 
 # The CPU reference renderers: the exact ray caster and the rasteriser the GPU tests compare with.

@@ -193,6 +193,91 @@ TEST_F(Cli, ExplainListsTheShadowPassOnlyWhenALightCastsShadows) {
   EXPECT_EQ(r.output.find(" shadows\n"), std::string::npos) << r.output;
 }
 
+// ---- warnings for what a valid scene asks for and does not get (scene/scene_warnings.h) ---------
+
+// Lines of `output` that contain `text`.
+int linesWith(const std::string &output, const std::string &text) {
+  int n = 0;
+  std::size_t start = 0;
+  while (start < output.size()) {
+    const std::size_t end = std::min(output.find('\n', start), output.size());
+    n += output.substr(start, end - start).find(text) != std::string::npos;
+    start = end + 1;
+  }
+  return n;
+}
+
+TEST_F(Cli, ReflectWithoutEnvironmentWarnsOnceNamingTheMaterial) {
+  auto write = [&](const std::string &name, const std::string &environment) {
+    const fs::path p = dir / name;
+    std::ofstream(p) << R"({)" << environment << R"( "output": {"width": 32, "height": 24},
+      "lights": [{"type": "directional", "direction": [0, -1, -1], "diffuse": [1, 1, 1]}],
+      "materials": {"chrome": {"reflect": 0.7}},
+      "objects": [{"mesh": {"type": "sphere"}, "material": "chrome"},
+                  {"mesh": {"type": "cube"}, "material": "chrome", "position": [2, 0, 0]}]})";
+    return p.string();
+  };
+  // Three frames, two objects: still one line.
+  test::CommandResult r = test::runShadelabStderr("render " + write("bare.json", "") +
+                                                  " --frames 2 -o " + (dir / "a.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(lineCount(r.output), 1) << r.output;
+  EXPECT_EQ(linesWith(r.output, "warning: " + (dir / "bare.json").string() +
+                                    ": material 'chrome': reflect ignored: the scene has no "
+                                    "environment"),
+            1)
+      << r.output;
+  r = test::runShadelabStderr("render " + write("sky.json", R"("environment": {"type": "sky"},)") +
+                              " -o " + (dir / "b.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "");
+}
+
+TEST_F(Cli, CoarseShadowReceiverWarnsUnderFlatAndGouraudOnce) {
+  const fs::path coarse = dir / "coarse.json";
+  std::ofstream(coarse) << R"({"output": {"width": 32, "height": 32},
+    "lights": [{"type": "directional", "direction": [-0.5, -0.8, -0.3], "diffuse": [1, 1, 1],
+                "shadows": {"resolution": 64}}],
+    "objects": [{"name": "floor", "mesh": {"type": "plane", "size": [4, 4]}},
+                {"name": "box", "mesh": {"type": "cube"}, "position": [0, 0.5, 0]}]})";
+  for (const char *method : {"flat", "gouraud", "phong"}) {
+    SCOPED_TRACE(method);
+    test::CommandResult r = test::runShadelabStderr("render " + coarse.string() + " --shading " +
+                                                    method + " -o " + (dir / "c.png").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const bool warns = std::string(method) != "phong";
+    EXPECT_EQ(lineCount(r.output), warns ? 1 : 0) << r.output;
+    EXPECT_EQ(linesWith(r.output, "object 'floor': a plane of 1×1 quads (2 triangles) receives "
+                                  "shadows"),
+              warns ? 1 : 0)
+        << r.output;
+  }
+  // A batch of two jobs on the scene, each in two methods: one line for the whole batch.
+  const fs::path jobs = dir / "jobs.json";
+  std::ofstream(jobs) << R"({"jobs": [
+    {"scene": ")" << coarse.string()
+                      << R"(", "output": ")" << (dir / "j0_{shading}.png").string()
+                      << R"(", "shading": ["flat", "gouraud"]},
+    {"scene": ")" << coarse.string()
+                      << R"(", "output": ")" << (dir / "j1_{shading}.png").string()
+                      << R"(", "shading": ["gouraud", "phong"]}]})";
+  test::CommandResult r = test::runShadelabStderr("batch " + jobs.string() + " --jobs 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(linesWith(r.output, "object 'floor'"), 1) << r.output;
+}
+
+TEST_F(Cli, ShippedShadowScenesWarnUnderNoMethod) {
+  for (const char *name : {"shadows.json", "box_on_plane.json"})
+    for (const char *method : {"flat", "gouraud", "phong"}) {
+      SCOPED_TRACE(std::string(name) + " " + method);
+      test::CommandResult r =
+          test::runShadelabStderr("render " + scene(name) + " --size 32x24 --shading " + method +
+                                  " -o " + (dir / "s.png").string());
+      ASSERT_EQ(r.status, 0) << r.output;
+      EXPECT_EQ(r.output, "");
+    }
+}
+
 TEST_F(Cli, MissingSceneFailsWithOneLineNamingIt) {
   const fs::path out = dir / "x.png";
   CliRun r = shadelab("render " + (dir / "nope.json").string() + " -o " + out.string());
@@ -376,7 +461,8 @@ TEST_F(Cli, RendersAGltfModelAndPicksItsCameras) {
   const fs::path data = fs::path(SHADELAB_TEST_DATA_DIR) / "gltf/assimp";
   const fs::path box = data / "BoxTextured-glTF-Binary/BoxTextured.glb";
   const fs::path cameras = data / "cameras/Cameras.gltf";
-  if (!fs::exists(box) || !fs::exists(cameras)) FAIL() << "missing test data (tests/data): " << data;
+  if (!fs::exists(box) || !fs::exists(cameras))
+    FAIL() << "missing test data (tests/data): " << data;
   const fs::path out = dir / "box.exr";
   CliRun r = shadelab("render " + box.string() + " --size 80x60 -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;

@@ -188,5 +188,91 @@ TEST(GltfImport, ImagesSharingABufferViewAreDecodedOnce) {
   EXPECT_EQ(r->scene.materials[1].texture->image, 0u);
 }
 
+// ---- inputs the import ignores: one warning each per model (gltf_ignored.h) ---------------------
+
+// Two materials with an emissive and a normal texture each, one also with the honoured inputs
+// (base colour texture with its transform and texCoord), used by two primitives.
+std::string modelWithIgnoredTextures() {
+  Builder b;
+  const int pos = b.floats(kSquare, "VEC3", 3);
+  const int uv = b.floats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
+  b.doc["images"] = {{{"uri", std::string("data:image/png;base64,") + kTinyPng}}};
+  b.doc["textures"] = {{{"source", 0}}};
+  const Json ignored = {{"emissiveTexture", {{"index", 0}}}, {"normalTexture", {{"index", 0}}}};
+  Json brick = ignored, tile = ignored;
+  brick["name"] = "brick";
+  brick["pbrMetallicRoughness"] = {
+      {"baseColorTexture",
+       {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {2, 2}}}}}}}}};
+  tile["name"] = "tile";
+  b.doc["materials"] = {brick, tile};
+  for (int m : {0, 1})
+    b.meshNode(
+        {{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"mode", 6}, {"material", m}});
+  b.doc["extensionsUsed"] = {"KHR_texture_transform"};
+  return b.finish();
+}
+
+std::vector<std::string> warningsWith(const GltfModel &m, std::string_view text) {
+  std::vector<std::string> found;
+  for (const std::string &w : m.warnings)
+    if (w.find(text) != std::string::npos) found.push_back(w);
+  return found;
+}
+
+TEST(GltfImport, EmissiveAndNormalTexturesWarnOnceEachNamingTheMaterials) {
+  Result<GltfModel> r = importText(modelWithIgnoredTextures());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  for (const char *input : {"emissiveTexture", "normalTexture"}) {
+    const std::vector<std::string> w = warningsWith(*r, input);
+    ASSERT_EQ(w.size(), 1u) << input;
+    EXPECT_EQ(w[0].rfind(std::string(input) + " ignored", 0), 0u) << w[0];
+    EXPECT_NE(w[0].find("material 'brick' (0) and material 'tile' (1)"), std::string::npos) << w[0];
+  }
+  // The base colour texture, its transform and the extension that carries it are honoured.
+  EXPECT_EQ(r->warnings.size(), 2u) << r->warnings.back();
+}
+
+TEST(GltfImport, OtherIgnoredInputsWarnOnceEach) {
+  Builder b;
+  const int pos = b.floats(kSquare, "VEC3", 3);
+  const int colour = b.floats(std::vector<float>(16, 1.0f), "VEC4", 4);
+  b.doc["images"] = {{{"uri", std::string("data:image/png;base64,") + kTinyPng}}};
+  b.doc["samplers"] = {{{"minFilter", 9987}, {"magFilter", 9728}}}; // trilinear, nearest
+  b.doc["textures"] = {{{"source", 0}, {"sampler", 0}}};
+  b.doc["materials"] = {
+      {{"name", "m"},
+       {"doubleSided", true},
+       {"occlusionTexture", {{"index", 0}}},
+       {"pbrMetallicRoughness",
+        {{"baseColorTexture", {{"index", 0}}}, {"metallicRoughnessTexture", {{"index", 0}}}}}}};
+  b.doc["meshes"] = {{{"name", "quad"},
+                      {"primitives",
+                       {{{"attributes", {{"POSITION", pos}, {"COLOR_0", colour}}},
+                         {"mode", 6},
+                         {"material", 0}}}}}};
+  b.doc["nodes"] = {{{"mesh", 0}},
+                    {{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+                    {{"mesh", 0}, {"translation", {2, 0, 0}}}};
+  b.doc["scenes"] = {{{"nodes", {0, 1, 2}}}};
+  b.doc["extensions"] = {
+      {"KHR_lights_punctual", {{"lights", {{{"type", "point"}, {"range", 5.0}}}}}}};
+  b.doc["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_clearcoat"};
+  Result<GltfModel> r = importText(b.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const std::vector<std::string> expected = {
+      "metallicRoughnessTexture ignored (the metallic and roughness factors are used): material "
+      "'m' (0)",
+      "occlusionTexture ignored (no ambient occlusion): material 'm' (0)",
+      "doubleSided ignored (back faces are culled): material 'm' (0)",
+      "magFilter ignored (the base colour texture is magnified with its minFilter's filter): "
+      "material 'm' (0)",
+      "COLOR_n ignored (vertex colours are not drawn): mesh 'quad' (0)",
+      "range ignored (lights keep the inverse-square falloff without a cut-off): "
+      "KHR_lights_punctual lights[0]",
+      "extension 'KHR_materials_clearcoat' is used but not read: what it adds is ignored"};
+  EXPECT_EQ(r->warnings, expected); // the mesh under two nodes is named once
+}
+
 } // namespace
 } // namespace sl

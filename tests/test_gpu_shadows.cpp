@@ -16,8 +16,8 @@
 namespace sl::test {
 namespace {
 
-// data/scenes/box_on_plane.json: a 0.8 box standing on a 4×4 plane, seen from above and in front,
-// with its ambient light only (each test adds the light it is about).
+// data/scenes/box_on_plane.json: a 0.8 box standing on a 4×4 plane of 32×32 quads, seen from
+// above and in front, with its ambient light only (each test adds the light it is about).
 Scene boxOnPlane(std::uint32_t size = 160) {
   Result<Scene> loaded =
       loadSceneFile(std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/box_on_plane.json");
@@ -186,7 +186,7 @@ INSTANTIATE_TEST_SUITE_P(Elevations, ShadowAcne,
 // Every method shades with the shadow: finite, and darker where the box's shadow falls.
 TEST_F(GpuTest, ShadowsInEveryMethodAreFiniteAndDarken) {
   Scene s = boxOnPlane(96);
-  s.objects[0].mesh.planeSubdivisions = {24, 24}; // Gouraud needs vertices inside the shadow
+  ASSERT_EQ(s.objects[0].mesh.planeSubdivisions, glm::uvec2(32, 32)); // vertices in the shadow
   s.lights.push_back(shadowed(LightType::Directional));
   Scene open = s;
   open.lights.back().shadows.enabled = false;

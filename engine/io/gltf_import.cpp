@@ -20,6 +20,7 @@
 #include "io/gltf_container.h"
 #include "io/gltf_convert.h"
 #include "io/gltf_files.h"
+#include "io/gltf_ignored.h"
 #include "io/gltf_materials.h"
 #include "io/gltf_messages.h"
 #include "io/gltf_nodes.h"
@@ -31,15 +32,6 @@ namespace fs = std::filesystem;
 
 namespace gltf {
 namespace {
-
-// Counted by the schema check: tinygltf may not have been given them (jsonForTinygltf).
-void warnIgnored(Converter &cv, const Counts &counts) {
-  if (counts.animations > 0)
-    cv.warn(fmt::format("{} ignored (the rest pose is imported)",
-                        plural(counts.animations, "animation")));
-  if (counts.skins > 0)
-    cv.warn(fmt::format("{} ignored (meshes are drawn unskinned)", plural(counts.skins, "skin")));
-}
 
 // Puts back the indices jsonForTinygltf hid from tinygltf; readAccessor reads an accessor
 // without a bufferView as zeros with its sparse values applied.
@@ -76,7 +68,7 @@ GltfModel convert(const tinygltf::Model &model, const Plan &plan, const Source &
     if (model.nodes[n].camera >= 0) importCamera(cv, int(n), *world[n]);
     importLight(cv, int(n), *world[n]);
   }
-  warnIgnored(cv, plan.counts);
+  warnIgnoredInputs(cv, plan);
   return std::move(cv.out);
 }
 

@@ -19,11 +19,6 @@ constexpr std::uint64_t kIndexTypes[] = {kUnsignedByte, kUnsignedShort, kUnsigne
 constexpr std::string_view kAccessorTypes[] = {"SCALAR", "VEC2", "VEC3", "VEC4",
                                                "MAT2",   "MAT3", "MAT4"};
 
-// Extensions this importer reads; a file that requires any other is refused (glTF 2.0, 3.12).
-constexpr std::string_view kSupportedExtensions[] = {
-    "KHR_texture_transform", "KHR_materials_specular", "KHR_materials_emissive_strength",
-    "KHR_lights_punctual"};
-
 void checkAsset(const Node &root) {
   const Node asset = required(root, "asset");
   expectObject(asset);

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/gltf_container.h"
@@ -26,6 +27,12 @@ struct Counts {
 struct BufferlessIndices {
   std::size_t mesh = 0, primitive = 0, accessor = 0;
 };
+
+// Extensions this importer reads; a file that requires any other is refused (glTF 2.0, 3.12),
+// one that uses any other gets a warning (gltf_ignored.h).
+inline constexpr std::string_view kSupportedExtensions[] = {
+    "KHR_texture_transform", "KHR_materials_specular", "KHR_materials_emissive_strength",
+    "KHR_lights_punctual"};
 
 // What the check learns that later stages need.
 struct Plan {

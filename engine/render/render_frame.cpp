@@ -2,8 +2,10 @@
 
 #include <chrono>
 
+#include "core/log.h"
 #include "gpu/commands.h"
 #include "gpu/image.h"
+#include "scene/scene_warnings.h"
 #include "shading/lighting.h"
 
 namespace sl {
@@ -18,8 +20,7 @@ PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
 PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightCounts &lights,
                               const Scene &scene, const GpuScene &s, const FrameOptions &o,
                               VkFormat format, std::uint32_t samples) {
-  const bool environment =
-      scene.environment.enabled && gpu::materialHasEffects(d.material);
+  const bool environment = scene.environment.enabled && gpu::materialHasEffects(d.material);
   return {.kind = kind,
           .lights = lights,
           .specular = d.specular,
@@ -248,6 +249,10 @@ void recordMainPass(Renderer &r, const GpuScene &s, const Scene &scene, VkComman
 
 FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenTarget &target,
                         const FrameOptions &o) {
+  // Before the clock starts: what the scene asks for and will not get, said once per renderer.
+  if (!o.constantColor)
+    for (std::string &w : sceneWarnings(scene, o.shading))
+      if (r.warned.insert(w).second) log::warn("{}", w);
   const GpuContext &c = *r.context;
   const auto t0 = std::chrono::steady_clock::now();
   const LightCounts lights = countLights(scene);

@@ -266,6 +266,22 @@ TEST_F(Cli, CoarseShadowReceiverWarnsUnderFlatAndGouraudOnce) {
   EXPECT_EQ(linesWith(r.output, "object 'floor'"), 1) << r.output;
 }
 
+// A glTF model's import warnings are printed by the loader, which a batch runs once per job.
+TEST_F(Cli, GltfWarningsInABatchAreSaidOnce) {
+  const std::string model = std::string(SHADELAB_TEST_DATA_DIR) +
+                            "/gltf/assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/"
+                            "Mesh_PrimitiveMode_01.gltf"; // lines only
+  const fs::path jobs = dir / "jobs.json";
+  std::ofstream(jobs) << R"({"jobs": [{"scene": ")" << model << R"(", "output": ")"
+                      << (dir / "a.png").string() << R"(", "size": [16, 16]},
+    {"scene": ")" << model
+                      << R"(", "output": ")" << (dir / "b.png").string()
+                      << R"(", "size": [16, 16]}]})";
+  test::CommandResult r = test::runShadelabStderr("batch " + jobs.string() + " --jobs 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(linesWith(r.output, "mesh 0 primitive 0: lines are skipped"), 1) << r.output;
+}
+
 TEST_F(Cli, ShippedShadowScenesWarnUnderNoMethod) {
   for (const char *name : {"shadows.json", "box_on_plane.json"})
     for (const char *method : {"flat", "gouraud", "phong"}) {

@@ -3,6 +3,7 @@
 // here too (engine/gpu/context.cpp). Quiet by default; --verbose raises the level.
 #include <fmt/format.h>
 
+#include <string>
 #include <string_view>
 
 namespace sl::log {
@@ -12,6 +13,11 @@ enum class Level { Debug = 0, Info = 1, Warning = 2, Error = 3 };
 void setLevel(Level level);
 Level level();
 void write(Level level, std::string_view message);
+
+// A warning printed once per process: the same text warned again is dropped, so a batch that
+// loads a scene once per job, or a renderer that checks it every frame, says it once. The text
+// names its file and subject, so different problems never share one. Thread-safe.
+void warnOnce(std::string message);
 
 template <class... Args> void debug(fmt::format_string<Args...> f, Args &&...args) {
   if (level() <= Level::Debug) write(Level::Debug, fmt::format(f, std::forward<Args>(args)...));

@@ -83,7 +83,7 @@ Result<Scene> sceneFromGltf(const std::filesystem::path &path, std::optional<std
                             const LoadOptions &options) {
   Result<GltfModel> model = importGltf(path, options);
   if (!model) return model.error();
-  for (const std::string &w : model->warnings) log::warn("{}: {}", path.string(), w);
+  for (const std::string &w : model->warnings) log::warnOnce(path.string() + ": " + w);
   Scene scene;
   scene.source = path;
   const float aspect = float(scene.output.width) / float(scene.output.height);

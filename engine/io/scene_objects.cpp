@@ -174,7 +174,7 @@ void readGltfObject(const JsonNode &n, const JsonNode &mesh, SceneLoading &in,
   const std::filesystem::path file = readFilePath(pathNode, in.dir);
   Result<GltfModel> model = importGltf(file, in.options);
   if (!model) failAt(pathNode, model.error().message);
-  for (const std::string &w : model->warnings) log::warn("{}: {}", file.string(), w);
+  for (const std::string &w : model->warnings) log::warnOnce(file.string() + ": " + w);
   Scene &scene = *in.scene;
   ModelPlacement placement{.file = file};
   if (const JsonNode f = member(mesh, "lights")) placement.lightsImported = readBool(f);

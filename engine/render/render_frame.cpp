@@ -249,10 +249,10 @@ void recordMainPass(Renderer &r, const GpuScene &s, const Scene &scene, VkComman
 
 FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenTarget &target,
                         const FrameOptions &o) {
-  // Before the clock starts: what the scene asks for and will not get, said once per renderer.
+  // Before the clock starts: what the scene asks for and will not get, said once per process
+  // however many frames, jobs or methods draw it.
   if (!o.constantColor)
-    for (std::string &w : sceneWarnings(scene, o.shading))
-      if (r.warned.insert(w).second) log::warn("{}", w);
+    for (std::string &w : sceneWarnings(scene, o.shading)) log::warnOnce(std::move(w));
   const GpuContext &c = *r.context;
   const auto t0 = std::chrono::steady_clock::now();
   const LightCounts lights = countLights(scene);

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -89,9 +88,6 @@ struct Renderer {
   FrameCommands frame;
   TimestampPool timestamps; // pair 0: the whole frame
   StatisticsQuery statistics;
-  // The scene warnings (scene/scene_warnings.h) renderFrame has printed: each once per renderer,
-  // however many frames, jobs or methods draw the scene.
-  std::set<std::string> warned;
 };
 
 // Set 0: the bindings of shaders/include/shadelab/config.h with the stages that read them.

@@ -1,7 +1,6 @@
 #include "scene/scene_warnings.h"
 
 #include <algorithm>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -17,11 +16,13 @@ bool castsShadows(const Light &l) { return l.type != LightType::Ambient && l.sha
 
 void warnEffectsWithoutEnvironment(const Scene &scene, std::vector<std::string> &out) {
   if (scene.environment.enabled) return;
-  std::set<std::uint32_t> used;
-  for (const Object &o : scene.objects) used.insert(o.material);
-  for (std::uint32_t m : used) {
-    const Material &material = scene.materials.at(m);
-    if (!material.hasEffects()) continue;
+  // renderFrame calls this every frame: one pass over the objects, nothing per object but a flag.
+  std::vector<bool> used(scene.materials.size(), false);
+  for (const Object &o : scene.objects)
+    if (o.material < used.size()) used[o.material] = true;
+  for (std::size_t m = 0; m < used.size(); ++m) {
+    const Material &material = scene.materials[m];
+    if (!used[m] || !material.hasEffects()) continue;
     const char *what = material.reflect > 0.0f && material.refractAmount > 0.0f
                            ? "reflect and refract"
                        : material.reflect > 0.0f ? "reflect"

@@ -34,6 +34,7 @@
 #include "view/input_script.h"
 
 #include "run_command.h"
+#include "xvfb_environment.h"
 
 namespace sl {
 namespace {
@@ -110,6 +111,23 @@ TEST(ViewScript, ParsesEveryEventAndNamesTheLineOfAnError) {
   EXPECT_FALSE(parseInputScript("frames 2 3\n", "s.txt").ok());
 }
 
+TEST(ViewScript, MaterialSetsAShininessByName) {
+  Result<std::vector<ScriptEvent>> s =
+      parseInputScript("material shiny_red shininess 13.5\n", "s.txt");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->size(), 1u);
+  EXPECT_EQ((*s)[0].op, ScriptOp::Material);
+  EXPECT_EQ((*s)[0].name, "shiny_red");
+  EXPECT_EQ((*s)[0].values[0], 13.5f);
+  for (const char *bad :
+       {"material shiny_red\n", "material shiny_red kd 1\n", "material shiny_red shininess -1\n",
+        "material a shininess 2 3\n", "material a shininess inf\n"}) {
+    Result<std::vector<ScriptEvent>> r = parseInputScript(bad, "s.txt");
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.error().message.rfind("s.txt:1: ", 0), 0u) << r.error().message;
+  }
+}
+
 TEST(ViewScript, WaitReloadTakesAnOptionalTimeout) {
   Result<std::vector<ScriptEvent>> s = parseInputScript("wait-reload\nwait-reload 2.5\n", "s.txt");
   ASSERT_TRUE(s.ok()) << s.error().message;
@@ -179,41 +197,7 @@ TEST(ShaderCompiler, ErrorsNameTheFileAndTheLine) {
 
 // ---- The window, under Xvfb when there is no display ----
 
-// Starts `Xvfb -displayfd` when DISPLAY is unset and stops it when the tests end.
-class XvfbEnvironment : public ::testing::Environment {
-public:
-  void SetUp() override {
-    if (std::getenv("DISPLAY")) return;
-    int fds[2];
-    ASSERT_EQ(pipe(fds), 0);
-    pid_ = fork();
-    ASSERT_GE(pid_, 0);
-    if (pid_ == 0) {
-      close(fds[0]);
-      const std::string fd = std::to_string(fds[1]);
-      std::freopen("/dev/null", "w", stderr);
-      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten",
-             "tcp", (char *)nullptr);
-      _exit(127);
-    }
-    close(fds[1]);
-    std::string number;
-    char ch;
-    while (read(fds[0], &ch, 1) == 1 && ch != '\n') number += ch;
-    close(fds[0]);
-    ASSERT_FALSE(number.empty()) << "Xvfb did not start (package xvfb)";
-    setenv("DISPLAY", (":" + number).c_str(), 1);
-  }
-  void TearDown() override {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-  }
-
-private:
-  pid_t pid_ = -1;
-};
-const auto *const kXvfb = ::testing::AddGlobalTestEnvironment(new XvfbEnvironment);
+const auto *const kXvfb = ::testing::AddGlobalTestEnvironment(new test::XvfbEnvironment);
 
 using ViewRun = test::CommandResult;
 
@@ -234,8 +218,9 @@ int maxDifference(const fs::path &a, const fs::path &b) {
   return int(std::lround(worst * 255.0f));
 }
 
-// The viewer's screenshot is `render`'s image: identical up to 1 step of 8-bit rounding.
-constexpr int kToleranceSteps = 1;
+// The viewer's screenshot is `render`'s image, bit for bit: an unedited viewer draws with
+// render's pipelines (integer α compiled in), so not even one step of 8-bit rounding differs.
+constexpr int kToleranceSteps = 0;
 
 class View : public ::testing::Test {
 protected:
@@ -283,6 +268,75 @@ TEST_F(View, ScreenshotAfterNFramesEqualsRender) {
   const std::string expected = render("render.png", "");
   EXPECT_LE(maxDifference(shot, expected), kToleranceSteps);
   EXPECT_GE(maxDifference(shot, expected), 0) << "sizes differ";
+}
+
+// docs/viewer.md: a screenshot is exactly what `render` writes. The 8-bit files are the same bytes
+// and the float files the same floats (each method alone: Keys123… here, and every shipped scene
+// in tests/test_consistency.cpp).
+TEST_F(View, UneditedScreenshotIsRendersFileBitForBit) {
+  for (const char *shading : {""}) {
+    for (const char *ext : {".png", ".exr"}) {
+      const fs::path shot = dir / (std::string("view") + ext);
+      ViewRun r = view(std::string(shading) + " --frames 1 --screenshot " + shot.string());
+      ASSERT_EQ(r.status, 0) << r.output;
+      const std::string expected = render(std::string("render") + ext, shading);
+      if (std::string(ext) == ".png") {
+        EXPECT_TRUE(readFile(shot) == readFile(expected)) << "8-bit files differ; " << shading;
+        continue;
+      }
+      Result<ImageF> a = readImage(shot), b = readImage(expected);
+      ASSERT_TRUE(a.ok() && b.ok());
+      ASSERT_EQ(a->pixels.size(), b->pixels.size());
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < a->pixels.size(); ++i) differing += a->pixels[i] != b->pixels[i];
+      EXPECT_EQ(differing, 0u) << "float pixels differ; " << shading;
+    }
+  }
+}
+
+// A material's α edited live (the script's `material`, as the panel's drag) switches that material
+// to pow at run time: the image is `render` of the scene file with that α written in, within the
+// agreement of pow and the compiled-in integer power (measured 9.8e-7 on lavapipe, here for the
+// default scene's spheres at α = 13; the GPU test IntegerShininessCompiledInMatchesPowAtRunTime
+// bounds it by 2e-5 for α up to 200).
+TEST_F(View, EditedShininessRendersAsTheSceneFileWithThatShininess) {
+  constexpr float kRunTimePowTolerance = 2e-6f;
+  const fs::path before = dir / "before.exr", after = dir / "after.exr";
+  ViewRun r = view("--script " + script("frames 1\nscreenshot " + before.string() +
+                                        "\nmaterial shiny_red shininess 13\nscreenshot " +
+                                        after.string() + "\n"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string text = readFile(scene);
+  const std::string authored = "\"shininess\": 40";
+  ASSERT_NE(text.find(authored), std::string::npos) << "default.json's shiny_red changed";
+  text.replace(text.find(authored), authored.size(), "\"shininess\": 13");
+  const fs::path edited = dir / "alpha13.json";
+  std::ofstream(edited) << text;
+  const std::string original = render("original.exr", "");
+  scene = edited.string();
+  const std::string expected = render("alpha13.exr", "");
+  Result<ImageF> a = readImage(after), e = readImage(expected), b = readImage(before),
+                 o = readImage(original);
+  ASSERT_TRUE(a.ok() && e.ok() && b.ok() && o.ok());
+  ASSERT_EQ(a->pixels.size(), e->pixels.size());
+  float worst = 0, change = 0;
+  for (std::size_t i = 0; i < a->pixels.size(); ++i)
+    for (int c = 0; c < 4; ++c) {
+      worst = std::max(worst, std::abs(a->pixels[i][c] - e->pixels[i][c]));
+      change = std::max(change, std::abs(a->pixels[i][c] - o->pixels[i][c]));
+      EXPECT_EQ(b->pixels[i][c], o->pixels[i][c]) << "before the edit, pixel " << i;
+    }
+  std::printf("edited α: max |view - render| %.3g, change from α = 40: %.3g\n", worst, change);
+  EXPECT_LE(worst, kRunTimePowTolerance);
+  EXPECT_GT(change, 0.1f) << "the edit did not change the highlight";
+}
+
+TEST_F(View, EditingAMaterialTheSceneLacksFailsWithTheLine) {
+  ViewRun r = view("--script " + script("frames 1\nmaterial chrome shininess 5\n"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("line 2: material: the scene has no material 'chrome'"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST_F(View, Keys123SelectFlatGouraudPhongAndOrbitChangesTheView) {

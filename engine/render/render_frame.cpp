@@ -15,11 +15,17 @@ PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
   return toPipelineKind(o.shading.value_or(d.method));
 }
 
+// Whether the draw's material raises α with pow at run time (FrameOptions).
+bool shininessAtRunTime(const DrawItem &d, const Scene &scene, const FrameOptions &o) {
+  if (o.shininessAtRunTime) return true;
+  const std::uint32_t material = scene.objects[d.objectIndex].material;
+  return material < o.shininessAtRunTimeFor.size() && o.shininessAtRunTimeFor[material] != 0;
+}
+
 PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightCounts &lights,
                               const Scene &scene, const GpuScene &s, const FrameOptions &o,
                               VkFormat format, std::uint32_t samples) {
-  const bool environment =
-      scene.environment.enabled && gpu::materialHasEffects(d.material);
+  const bool environment = scene.environment.enabled && gpu::materialHasEffects(d.material);
   return {.kind = kind,
           .lights = lights,
           .specular = d.specular,
@@ -33,7 +39,7 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
           .shadowLights = kind == PipelineKind::Constant ? 0u
                           : o.compileAllEffects          ? ~0u
                                                          : s.shadowLayout.lightMask,
-          .shininess = kind == PipelineKind::Constant || o.shininessAtRunTime
+          .shininess = kind == PipelineKind::Constant || shininessAtRunTime(d, scene, o)
                            ? gpu::kShininessAtRunTime
                            : shading::compiledShininess(gpu::materialShininess(d.material))};
 }

@@ -6,6 +6,7 @@
 // The whole command buffer is bracketed by timestamps; pipeline statistics are gathered where the
 // device has them.
 #include <optional>
+#include <vector>
 
 #include "gpu/offscreen_target.h"
 #include "gpu/timestamps.h"
@@ -25,8 +26,12 @@ struct FrameOptions {
   bool compileAllEffects = false;
   std::uint32_t naive = 0; // gpu::kNaive* bits: negative controls for the checker's tests
   // Raise every material's α with pow at run time instead of compiling an integer α into the
-  // pipeline: the viewer, where dragging α must not create a pipeline per value.
+  // pipeline (tests compare the two).
   bool shininessAtRunTime = false;
+  // The same for single materials, by Scene::materials index (nonzero: pow at run time; missing
+  // entries count as zero): the viewer, for a material whose α is edited live, so that dragging α
+  // does not create a pipeline per value while every other material draws as `render` draws it.
+  std::vector<char> shininessAtRunTimeFor;
 };
 
 struct FrameTiming {

@@ -1,5 +1,6 @@
 #include "view/input_script.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -74,9 +75,15 @@ Result<std::vector<ScriptEvent>> parseInputScript(std::string_view text,
       if (!(seconds > 0.0f && seconds <= 600.0f))
         return bad("wait-reload: SECONDS must be in (0, 600]");
       e.values[0] = seconds;
+    } else if (op == "material") {
+      e.op = ScriptOp::Material;
+      std::string field;
+      if (!(line >> e.name >> field) || field != "shininess" || !(line >> e.values[0]) ||
+          !(e.values[0] >= 0.0f && std::isfinite(e.values[0])))
+        return bad("material: expected NAME shininess ALPHA, ALPHA >= 0");
     } else {
       return bad(fmt::format("unknown event '{}' (frames, key, hold, drag, scroll, resize, "
-                             "screenshot, wait-reload)",
+                             "screenshot, wait-reload, material)",
                              op));
     }
     std::string extra;

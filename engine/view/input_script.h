@@ -12,6 +12,8 @@
 //   wait-reload [SECONDS]     wait (default 10 s) until the shader watcher has handled a change
 //                             since the previous wait-reload (or the start): a reload or a
 //                             failed compile; fails on timeout or when hot reload is off
+//   material NAME shininess A set material NAME's α to A (>= 0) as the panel's drag does: from
+//                             then on it is raised with pow at run time
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -22,12 +24,13 @@
 
 namespace sl {
 
-enum class ScriptOp { Frames, Key, Hold, Drag, Scroll, Resize, Screenshot, WaitReload };
+enum class ScriptOp { Frames, Key, Hold, Drag, Scroll, Resize, Screenshot, WaitReload, Material };
 
 struct ScriptEvent {
   ScriptOp op;
-  std::string name; // key name, drag button ("left", "right", "middle"), screenshot path
-  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h; wait: s
+  // key name, drag button ("left", "right", "middle"), screenshot path, material name
+  std::string name;
+  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h; wait: s; α
   std::uint32_t count = 1;        // frames, hold frames, drag steps
   std::uint32_t line = 0;         // 1-based, for messages
 };

@@ -63,11 +63,12 @@ bool enumCombo(const char *label, Enum &value, const std::array<Enum, N> &values
 }
 
 // Returns whether the texture's sampling changed (the viewer then rebuilds the textures).
-bool materialControls(Material &m) {
+// `shininessEdited` is set once α is dragged.
+bool materialControls(Material &m, char &shininessEdited) {
   ImGui::ColorEdit3("ka", glm::value_ptr(m.ambient), ImGuiColorEditFlags_Float);
   ImGui::ColorEdit3("kd", glm::value_ptr(m.diffuse), ImGuiColorEditFlags_Float);
   ImGui::ColorEdit3("ks", glm::value_ptr(m.specular), ImGuiColorEditFlags_Float);
-  ImGui::DragFloat("shininess", &m.shininess, 0.5f, 0.0f, 10000.0f);
+  if (ImGui::DragFloat("shininess", &m.shininess, 0.5f, 0.0f, 10000.0f)) shininessEdited = 1;
   m.shininess = std::max(m.shininess, 0.0f);
   if (!m.texture) return false;
   constexpr std::array wraps = {WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp,
@@ -174,7 +175,7 @@ void buildPanel(PanelState &s, bool visible) {
         const std::string label =
             fmt::format("{}###material", m.name.empty() ? "material" : m.name);
         if (ImGui::TreeNode(label.c_str())) {
-          if (materialControls(m)) s.texturesEdited = true;
+          if (materialControls(m, (*s.shininessEdited)[i])) s.texturesEdited = true;
           ImGui::TreePop();
         }
         ImGui::PopID();

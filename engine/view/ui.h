@@ -2,7 +2,8 @@
 // The Dear ImGui panel (imgui 1.86, GLFW + Vulkan backends compiled into shadelab_view).
 // The overlay is drawn into the swapchain image inside the swapchain's overlay render pass, after
 // the offscreen frame was blitted in; it is never part of a screenshot.
-// Editing a light or material value changes uniform or push-constant data only; switching a
+// Editing a light or material value changes uniform or push-constant data only (a material's α,
+// once edited, is raised with pow at run time: one more variant, then none per value); switching a
 // light on or off changes the light counts and therefore selects another pipeline variant; a
 // texture's wrap or filter rebuilds its sampler (PanelState::texturesEdited).
 #include <array>
@@ -27,6 +28,7 @@ struct PanelState {
   Scene *scene = nullptr;                          // lights, materials edited in place
   std::vector<char> *lightOn = nullptr;            // one per scene light
   std::optional<ShadingMethod> *shading = nullptr; // nullopt: each object's own method
+  std::vector<char> *shininessEdited = nullptr;    // one per material: its α was dragged
   std::array<float, kFrameHistory> gpuHistoryMs{}; // ring buffer
   std::size_t historyNext = 0;
   double gpuMs = 0, cpuMs = 0; // last frame: scene render (timestamps) and whole loop iteration

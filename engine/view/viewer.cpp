@@ -71,6 +71,7 @@ void initState(ViewerState &s, const ViewerOptions &o) {
   s.scene = o.scene;
   s.initialCamera = o.scene.camera;
   s.lightOn.assign(o.scene.lights.size(), 1);
+  s.shininessEdited.assign(o.scene.materials.size(), 0);
   s.shading = o.shading;
   s.showUi = o.ui;
   s.scripted = o.frames > 0 || !o.script.empty();

@@ -78,7 +78,8 @@ void reportPipelineRecreation(ViewerFrame &f, PanelState &panel) {
 
 // The split view as one image: the three methods' renders side by side, each as `render
 // --shading M --size (W/3)xH` would draw it.
-Result<void> writeSplitScreenshot(ViewerFrame &f, const Scene &scene, const fs::path &path) {
+Result<void> writeSplitScreenshot(ViewerFrame &f, const ViewerState &s, const Scene &scene,
+                                  const fs::path &path) {
   ensureSplitTargets(f);
   const VkExtent2D third = f.split.thirds[0].extent;
   const std::uint32_t width = 3 * third.width, height = third.height;
@@ -88,7 +89,7 @@ Result<void> writeSplitScreenshot(ViewerFrame &f, const Scene &scene, const fs::
         createOffscreenTarget(f.gpu.context, third, ColorFormat::Float32, samples(f));
     for (std::uint32_t i = 0; i < 3; ++i) {
       renderFrame(f.gpu.renderer, f.gpu.scene, scene, t,
-                  {.shading = kAllShadingMethods[i], .shininessAtRunTime = true});
+                  viewFrameOptions(s, kAllShadingMethods[i], true));
       const ImageF part = readbackImage(t);
       for (std::uint32_t y = 0; y < height; ++y)
         for (std::uint32_t x = 0; x < third.width; ++x)
@@ -100,7 +101,7 @@ Result<void> writeSplitScreenshot(ViewerFrame &f, const Scene &scene, const fs::
   std::vector<std::uint8_t> bytes(std::size_t(width) * height * 4);
   for (std::uint32_t i = 0; i < 3; ++i) {
     renderFrame(f.gpu.renderer, f.gpu.scene, scene, f.split.thirds[i],
-                {.shading = kAllShadingMethods[i], .shininessAtRunTime = true});
+                viewFrameOptions(s, kAllShadingMethods[i], true));
     f.split.inTransferSrc[i] = true;
     const std::vector<std::uint8_t> part = readbackBytes(f.split.thirds[i]);
     for (std::uint32_t y = 0; y < height; ++y)
@@ -115,8 +116,8 @@ Result<void> writeSplitScreenshot(ViewerFrame &f, const Scene &scene, const fs::
 Result<void> writeScreenshot(ViewerFrame &f, const ViewerState &s, const Scene &scene,
                              const fs::path &path) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
-  if (s.split) return writeSplitScreenshot(f, scene, path);
-  const FrameOptions options{.shading = s.shading, .readback = true, .shininessAtRunTime = true};
+  if (s.split) return writeSplitScreenshot(f, s, scene, path);
+  const FrameOptions options = viewFrameOptions(s, s.shading, true);
   OffscreenTarget &target = f.gpu.target;
   if (isFloatImageFormat(path)) {
     OffscreenTarget t =
@@ -298,18 +299,16 @@ void updatePanel(ViewerFrame &f, ViewerState &s) {
 // The scene into the offscreen target, or each method into its third; the GPU time is the sum.
 double renderViews(ViewerFrame &f, const ViewerState &s, const Scene &scene) {
   if (!s.split) {
-    const FrameTiming t =
-        renderFrame(f.gpu.renderer, f.gpu.scene, scene, f.gpu.target,
-                    {.shading = s.shading, .readback = false, .shininessAtRunTime = true});
+    const FrameTiming t = renderFrame(f.gpu.renderer, f.gpu.scene, scene, f.gpu.target,
+                                      viewFrameOptions(s, s.shading, false));
     f.targetInTransferSrc = false;
     return t.gpuMs;
   }
   ensureSplitTargets(f);
   double gpuMs = 0;
   for (std::uint32_t i = 0; i < 3; ++i) {
-    gpuMs += renderFrame(
-                 f.gpu.renderer, f.gpu.scene, scene, f.split.thirds[i],
-                 {.shading = kAllShadingMethods[i], .readback = false, .shininessAtRunTime = true})
+    gpuMs += renderFrame(f.gpu.renderer, f.gpu.scene, scene, f.split.thirds[i],
+                         viewFrameOptions(s, kAllShadingMethods[i], false))
                  .gpuMs;
     f.split.inTransferSrc[i] = false;
   }

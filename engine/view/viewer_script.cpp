@@ -90,6 +90,13 @@ bool replay(ViewerFrame &f, ViewerState &s, ScriptInput &in, const ScriptEvent &
   case ScriptOp::Screenshot:
     s.pendingScreenshots.push_back(e.name);
     return frames(1);
+  case ScriptOp::Material:
+    if (!editShininess(s, e.name, e.values[0])) {
+      s.failure = Error{fmt::format("--script line {}: material: the scene has no material '{}'",
+                                    e.line, e.name)};
+      return false;
+    }
+    return frames(1);
   case ScriptOp::WaitReload:
     if (Result<void> ok = waitForReload(f, s, in, e); !ok) {
       s.failure = ok.error();

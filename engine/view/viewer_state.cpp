@@ -16,6 +16,22 @@ void connectPanel(ViewerState &s) {
   s.panel.scene = &s.scene;
   s.panel.lightOn = &s.lightOn;
   s.panel.shading = &s.shading;
+  s.panel.shininessEdited = &s.shininessEdited;
+}
+
+FrameOptions viewFrameOptions(const ViewerState &s, std::optional<ShadingMethod> shading,
+                              bool readback) {
+  return {.shading = shading, .readback = readback, .shininessAtRunTimeFor = s.shininessEdited};
+}
+
+bool editShininess(ViewerState &s, std::string_view name, float shininess) {
+  for (std::size_t i = 0; i < s.scene.materials.size(); ++i)
+    if (s.scene.materials[i].name == name) {
+      s.scene.materials[i].shininess = std::max(shininess, 0.0f);
+      s.shininessEdited[i] = 1;
+      return true;
+    }
+  return false;
 }
 
 Scene frameScene(const ViewerState &s) {

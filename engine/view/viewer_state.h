@@ -13,6 +13,7 @@
 #include <vulkan/vulkan.h>
 
 #include "core/result.h"
+#include "render/render_frame.h"
 #include "scene/scene.h"
 #include "view/camera_control.h"
 #include "view/ui.h"
@@ -22,7 +23,11 @@ namespace sl {
 struct ViewerState {
   Scene scene; // edited by the panel and the camera controls
   Camera initialCamera;
-  std::vector<char> lightOn;            // one per scene light (the panel's check boxes)
+  std::vector<char> lightOn; // one per scene light (the panel's check boxes)
+  // One per scene material: its α has been edited live (panel or script), so from then on it is
+  // raised with pow at run time (FrameOptions::shininessAtRunTimeFor) and dragging it creates no
+  // pipeline per value. Unedited materials keep `render`'s pipelines, with α compiled in.
+  std::vector<char> shininessEdited;
   std::optional<ShadingMethod> shading; // nullopt: each object's own method
   // Split view (key 4): flat | Gouraud | Phong side by side, each in its own third of the window.
   bool split = false;
@@ -54,6 +59,15 @@ Scene savedScene(const ViewerState &s);
 // --shading, and are not saved) to a new file beside the original (scene_writer.h). The path
 // written, or the one-line error, goes to the panel and stderr whatever the log level.
 void saveEdited(ViewerState &s);
+
+// The options of one frame drawn with `shading`: the materials whose α was edited use pow at
+// run time, everything else is drawn as `render` draws it.
+FrameOptions viewFrameOptions(const ViewerState &s, std::optional<ShadingMethod> shading,
+                              bool readback);
+
+// A script's live edit of material `name`'s α, as the panel's drag makes it. False when the scene
+// has no material of that name.
+bool editShininess(ViewerState &s, std::string_view name, float shininess);
 
 // A key as the script names it ("1".."4", "r", "f", "p", "h", "ctrl+s"); `frame` is the size of
 // the offscreen frame (F frames the scene at its aspect).

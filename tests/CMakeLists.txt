@@ -1,16 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# shadelab_test(NAME LIBS... SOURCES...) — one GoogleTest executable; each TEST becomes a CTest test.
+# shadelab_test(NAME [DISCOVER_AT_TEST_TIME] LIBS... SOURCES...) — one GoogleTest executable; each
+# TEST becomes a CTest test. DISCOVER_AT_TEST_TIME lists the tests when ctest runs instead of after
+# the build: for tests generated from files (data/scenes), so a new file is a new test unbuilt.
 function(shadelab_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "DISCOVER_AT_TEST_TIME" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADELAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     SHADELAB_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  set(mode POST_BUILD)
+  if(ARG_DISCOVER_AT_TEST_TIME)
+    set(mode PRE_TEST)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE ${mode}
     PROPERTIES ENVIRONMENT "SHADELAB_TEST_OUTPUT_DIR=${CMAKE_BINARY_DIR}/test-output")
 endfunction()
 
@@ -51,3 +57,11 @@ shadelab_test(test_png_decoder LIBS shadelab_image PkgConfig::OIIO PkgConfig::PN
               SOURCES test_png_decoder.cpp)
 shadelab_test(test_image_io LIBS shadelab_image SOURCES test_image_io.cpp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gpu.cmake)
+
+# Every shipped scene × flat/Gouraud/Phong: render == batch frame 0 == the viewer's screenshot bit
+# for bit, check passes, the exact reference agrees where it can draw the scene (issue 16).
+shadelab_test(test_consistency DISCOVER_AT_TEST_TIME
+  LIBS shadelab_reference shadelab_io shadelab_image
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_consistency.cpp)
+target_compile_definitions(test_consistency PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_consistency shadelab)

@@ -273,7 +273,7 @@ TEST_F(View, ScreenshotAfterNFramesEqualsRender) {
 // docs/viewer.md: a screenshot is exactly what `render` writes. The 8-bit files are the same bytes
 // and the float files the same floats (each method alone: Keys123… here, and every shipped scene
 // in tests/test_consistency.cpp).
-TEST_F(View, UneditedScreenshotIsRendersFileBitForBit) {
+TEST_F(View, UneditedScreenshotEqualsRendersFileBitForBit) {
   for (const char *shading : {""}) {
     for (const char *ext : {".png", ".exr"}) {
       const fs::path shot = dir / (std::string("view") + ext);
@@ -320,13 +320,25 @@ TEST_F(View, EditedShininessRendersAsTheSceneFileWithThatShininess) {
   ASSERT_TRUE(a.ok() && e.ok() && b.ok() && o.ok());
   ASSERT_EQ(a->pixels.size(), e->pixels.size());
   float worst = 0, change = 0;
-  for (std::size_t i = 0; i < a->pixels.size(); ++i)
+  std::size_t untouched = 0, untouchedDiffering = 0;
+  for (std::size_t i = 0; i < a->pixels.size(); ++i) {
     for (int c = 0; c < 4; ++c) {
       worst = std::max(worst, std::abs(a->pixels[i][c] - e->pixels[i][c]));
       change = std::max(change, std::abs(a->pixels[i][c] - o->pixels[i][c]));
       EXPECT_EQ(b->pixels[i][c], o->pixels[i][c]) << "before the edit, pixel " << i;
     }
-  std::printf("edited α: max |view - render| %.3g, change from α = 40: %.3g\n", worst, change);
+    // Where shiny_red's α changes nothing in `render` (the floor, the background), the floor's
+    // material kept render's pipeline: the same floats.
+    if (o->pixels[i] == e->pixels[i]) {
+      ++untouched;
+      untouchedDiffering += a->pixels[i] != e->pixels[i];
+    }
+  }
+  std::printf("edited α: max |view - render| %.3g, change from α = 40: %.3g; %zu pixels α does "
+              "not touch\n",
+              worst, change, untouched);
+  EXPECT_GT(untouched, a->pixels.size() / 2);
+  EXPECT_EQ(untouchedDiffering, 0u) << "an unedited material left render's pipeline";
   EXPECT_LE(worst, kRunTimePowTolerance);
   EXPECT_GT(change, 0.1f) << "the edit did not change the highlight";
 }

@@ -537,6 +537,36 @@ TEST_F(GpuTest, IntegerShininessCompiledInMatchesPowAtRunTime) {
   }
 }
 
+// FrameOptions::shininessAtRunTimeFor (the viewer's live α edits) moves only the materials it
+// names to pow at run time: the other keeps its compiled-in α, as `render` draws it.
+TEST_F(GpuTest, ShininessAtRunTimeForSwitchesOnlyTheNamedMaterials) {
+  Scene s = baseScene(32);
+  s.materials.push_back(s.materials[0]);
+  s.materials[1].shininess = 200.0f; // materials[0]: 24
+  s.objects = {sphereObject(8, 4), sphereObject(8, 4)};
+  s.objects[1].material = 1;
+  s.objects[1].transform.position = {1.0f, 0.0f, 0.0f};
+  s.lights = {ambientLight(), light("point")};
+  auto created = [&](const FrameOptions &o) {
+    const std::size_t before = renderer.creations.size();
+    render(s, o);
+    std::string names;
+    for (std::size_t i = before; i < renderer.creations.size(); ++i)
+      names += renderer.creations[i].name + ";";
+    return names;
+  };
+  // Material 1 edited: material 0's compiled α = 24 and one run-time variant, no α = 200.
+  const std::string edited =
+      created({.shading = ShadingMethod::Phong, .shininessAtRunTimeFor = {0, 1}});
+  EXPECT_EQ(std::count(edited.begin(), edited.end(), ';'), 2) << edited;
+  EXPECT_NE(edited.find("alpha24"), std::string::npos) << edited;
+  EXPECT_EQ(edited.find("alpha200"), std::string::npos) << edited;
+  // Unedited, as `render`: only material 1's compiled α = 200 is new.
+  const std::string unedited = created({.shading = ShadingMethod::Phong});
+  EXPECT_EQ(std::count(unedited.begin(), unedited.end(), ';'), 1) << unedited;
+  EXPECT_NE(unedited.find("alpha200"), std::string::npos) << unedited;
+}
+
 TEST_F(GpuTest, EditingALightNeverCreatesAPipelineChangingTheCountDoes) {
   Scene s = baseScene(32);
   s.objects.push_back(sphereObject(8, 4));

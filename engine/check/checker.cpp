@@ -132,6 +132,18 @@ std::vector<bool> caseMask(const Scene &scene, const ImageF &ref, const CheckOpt
   return masked;
 }
 
+// Vulkan's precision of pow at the largest α of a material with a specular term
+// (kPowTolerancePerShininess), capped as the bound's pow slack is.
+float powTolerance(const Scene &scene) {
+  double shininess = 0.0;
+  for (const Object &object : scene.objects) {
+    const Material &m = scene.materials.at(object.material);
+    if (glm::any(glm::greaterThan(m.specular, glm::vec3(0.0f))))
+      shininess = std::max(shininess, double(m.shininess));
+  }
+  return float(std::min(double(kPowTolerancePerShininess) * shininess, kMaxPowSlack));
+}
+
 // Compares where both images are covered, away from coverage changes in either (sub-pixel
 // differences between the rasterisers) and the case's masks.
 void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &ref,
@@ -152,6 +164,7 @@ void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &r
                                                  .exclude = &masked});
   m.coverageDiff = selection.coverageMismatch;
   m.maskedPixels = selection.excluded;
+  m.tolerance = o.tolerance + powTolerance(scene);
   std::vector<float> errors;
   errors.reserve(selection.count);
   for (std::uint32_t y = 0; y < ref.height; ++y)
@@ -163,7 +176,7 @@ void compareWithReference(const Scene &scene, const ImageF &gpu, const ImageF &r
       m.rawMaxError =
           std::max(m.rawMaxError, pixelError(glm::vec3(gpu.pixels[i]), glm::vec3(ref.pixels[i])));
       errors.push_back(e);
-      if (!(e <= o.tolerance)) ++m.aboveTolerance;
+      if (!(e <= m.tolerance)) ++m.aboveTolerance;
       if (!m.worst || e > m.worst->error)
         m.worst = PixelSample{{x, y}, glm::vec3(gpu.pixels[i]), glm::vec3(ref.pixels[i]), e};
     }
@@ -391,7 +404,7 @@ std::string describe(const MethodCheck &m, const CheckOptions &o) {
     line += fmt::format("; max err {:.3g} (raw {:.3g}) p99.9 {:.3g}, {} of {} above {:g} ({} "
                         "masked, {} in the shadow band, coverage diff {})",
                         m.maxError, m.rawMaxError, m.p999Error, m.aboveTolerance, m.comparedPixels,
-                        o.tolerance, m.maskedPixels, m.shadowBandPixels, m.coverageDiff);
+                        m.tolerance, m.maskedPixels, m.shadowBandPixels, m.coverageDiff);
   else
     line += m.notCompared.empty() ? "; not compared" : "; not compared: " + m.notCompared;
   if (m.worst)
@@ -405,9 +418,8 @@ std::string describe(const MethodCheck &m, const CheckOptions &o) {
 
 // ---- the hard-case table ------------------------------------------------------------------------
 // One entry per file in tests/hard/ (docs/robustness.md lists what each probes and why these
-// tolerances). The default tolerance, 2e-3, is what tests/test_gpu_render.cpp uses: GPU and CPU
-// run the same float formulas, and differ by FMA contraction, pow/inversesqrt approximations and
-// barycentric rounding.
+// tolerances). The default tolerance is kUntexturedTolerance (checker.h) plus Vulkan's precision
+// of pow at the case's largest α.
 
 namespace {
 
@@ -423,12 +435,12 @@ std::vector<HardCase> makeHardCases() {
     cases.push_back({std::move(file), std::move(probes), std::move(o), catches});
   };
   add("negative_pow_base.json", "pow of a negative base: r·o < 0 on half of each plane",
-      caseOptions(2e-3f), gpu::kNaiveUnguardedPow);
+      caseOptions(kUntexturedTolerance), gpu::kNaiveUnguardedPow);
   {
-    CheckOptions o = caseOptions(2e-3f);
+    CheckOptions o = caseOptions(kUntexturedTolerance);
     o.stepMask = 0.25f; // α ≤ 1e-4: the specular term jumps by ks·Is = 1 at r·o = 0
-    // α = 1e4: pow's allowed relative error is ~3.3e-7·α = 3.3e-3 at the highlight's centre.
-    o.tolerance = 4e-3f;
+    // α = 1e4: pow's allowed relative error, ~3.3e-7·α = 3.3e-3 at the highlight's centre, is
+    // the pow term the comparison adds (6.6e-3 here).
     add("shininess_extremes.json", "α = 0, 1e-4 and 1e4", o, gpu::kNaiveUnguardedPow);
   }
   {
@@ -438,33 +450,33 @@ std::vector<HardCase> makeHardCases() {
         gpu::kNaiveUnguardedPow);
   }
   add("zero_normals.json", "cone apex and sheet (the test swaps in zero-normal meshes)",
-      caseOptions(2e-3f));
+      caseOptions(kUntexturedTolerance));
   add("renormalisation.json", "8-segment sphere, α = 64: the interpolated normal renormalised",
-      caseOptions(2e-3f), gpu::kNaiveNoRenormalize);
+      caseOptions(kUntexturedTolerance), gpu::kNaiveNoRenormalize);
   {
-    CheckOptions o = caseOptions(2e-3f);
+    CheckOptions o = caseOptions(kUntexturedTolerance);
     o.allowedMismatchFraction = 0.01;
     o.allowedCoverageFraction = 0.05;
     add("slivers.json", "sliver and zero-area triangles, a 1e6 normal-matrix scale", o);
   }
   {
-    CheckOptions o = caseOptions(2e-3f);
+    CheckOptions o = caseOptions(kUntexturedTolerance);
     o.lightMask = 2.5f;
     add("light_on_surface.json", "a = b = 0, c = 1, lights on and 1e-6 above the surface", o,
         gpu::kNaiveNoDistanceClamp);
   }
-  add("tiny_scale.json", "scene scale 1e-4", caseOptions(2e-3f));
-  add("huge_scale.json", "scene scale 1e4", caseOptions(2e-3f));
+  add("tiny_scale.json", "scene scale 1e-4", caseOptions(kUntexturedTolerance));
+  add("huge_scale.json", "scene scale 1e4", caseOptions(kUntexturedTolerance));
   {
-    CheckOptions o = caseOptions(2e-3f);
+    CheckOptions o = caseOptions(kUntexturedTolerance);
     o.stepMask = 0.25f; // the cone's hard edge
     add("spot_sweep.json", "spot cone between a floor and a ceiling (the test sweeps the cutoff)",
         o);
   }
-  add("hdr.json", "Id = Is = 1e4", caseOptions(2e-3f));
+  add("hdr.json", "Id = Is = 1e4", caseOptions(kUntexturedTolerance));
   add("nonuniform_scale.json", "sphere scaled (4, 1, 0.25): inverse-transpose normals",
-      caseOptions(2e-3f), gpu::kNaiveModelMatrixNormals);
-  add("mirrored.json", "scale (−1, 1, 1): winding and normals", caseOptions(2e-3f));
+      caseOptions(kUntexturedTolerance), gpu::kNaiveModelMatrixNormals);
+  add("mirrored.json", "scale (−1, 1, 1): winding and normals", caseOptions(kUntexturedTolerance));
   {
     // Texture sampling: the GPU filters with 8 sub-texel bits and approximates the LOD; a few
     // pixels where a nearest texel or a mip choice flips differ by the texture's contrast.
@@ -487,7 +499,7 @@ std::vector<HardCase> makeHardCases() {
   }
   add("gouraud_steep_interpolation.json",
       "Gouraud across a triangle whose vertex values span 0 … 1.5e9 (found by the fuzzer)",
-      caseOptions(2e-3f), gpu::kNaiveNoInterpolantClamp);
+      caseOptions(kUntexturedTolerance), gpu::kNaiveNoInterpolantClamp);
   return cases;
 }
 

@@ -44,14 +44,28 @@ namespace sl {
 // Uncovered pixels are cleared to this in every channel (alpha 0); no shading result equals it.
 inline constexpr float kBackgroundSentinel = -1234.5f;
 
+// The tolerance on the pixel error of untextured scenes. GPU and CPU run the same float formulas
+// and differ by FMA contraction, inversesqrt and barycentric rounding: after the shift allowance
+// lavapipe is within 5.4e-7 of the reference on every hard case and shipped scene (one pixel on a
+// light at the surface aside, which the mismatch fraction absorbs). Vulkan sets no precision for
+// interpolation, so this is kept at 1e-5, ~20× that, for devices that round otherwise; the
+// comparison adds Vulkan's precision of pow (kPowTolerancePerShininess·α, below).
+inline constexpr float kUntexturedTolerance = 1e-5f;
+// pow(b, α) = exp2(α·log2 b) with log2 allowed 2^-21 absolute: about 3.3e-7·α relative near
+// b = 1, doubled. Added to the tolerance at the scene's largest α, capped at 1 % (the bound's cap).
+inline constexpr float kPowTolerancePerShininess = 6.6e-7f;
+
 struct CheckOptions {
   std::vector<ShadingMethod> methods{std::begin(kAllShadingMethods), std::end(kAllShadingMethods)};
-  float tolerance = 2e-3f; // on the pixel error defined above
+  // On the pixel error defined above; the comparison adds the pow term (MethodCheck::tolerance).
+  float tolerance = kUntexturedTolerance;
   // Pixels above tolerance allowed, as a fraction of the compared pixels (rounding at hard steps
   // that no mask covers: triangle edges in flat shading, depth edges between objects).
   double allowedMismatchFraction = 0.002;
-  // Pixels covered in one image only allowed, as a fraction of the covered pixels (at least 8).
-  double allowedCoverageFraction = 0.02;
+  // Pixels covered in one image only allowed, as a fraction of the covered pixels (at least 8):
+  // 0 are measured on lavapipe in every hard case and shipped scene; Vulkan's minimum of 4
+  // sub-pixel bits (lavapipe has 8) may move a silhouette pixel, so a little slack stays.
+  double allowedCoverageFraction = 0.002;
   // > 0: also mask pixels whose 8-neighbourhood in the reference jumps by more than this (in the
   // pixel-error unit): the bands where a step is expected (α = 0 at r·o = 0, a hard spot edge),
   // where a rounding difference moves the step by a pixel.
@@ -95,7 +109,8 @@ struct MethodCheck {
   bool compared = false;      // whether the reference comparison ran
   std::string notCompared;    // why not, where CheckOptions::compare asked for it
   std::size_t comparedPixels = 0, maskedPixels = 0, coverageDiff = 0, aboveTolerance = 0;
-  std::size_t shadowBandPixels = 0;        // of maskedPixels: in the shadow band (top of this file)
+  std::size_t shadowBandPixels = 0; // of maskedPixels: in the shadow band (top of this file)
+  float tolerance = 0.0f;           // the one applied: CheckOptions::tolerance plus the pow term
   float maxError = 0.0f, p999Error = 0.0f; // after the shift allowance (top of this file)
   float rawMaxError = 0.0f;                // without it, for information
   // The pixel to look at: the first non-finite one, else the most negative, else the most over

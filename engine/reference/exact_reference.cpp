@@ -105,7 +105,7 @@ void hitPlane(const glm::dvec2 &halfSize, const Ray &ray, double tMax, Hit &hit)
 // box through the face of the slab it entered last.
 void hitCube(double h, const Ray &ray, double tMax, Hit &hit) {
   double tEnter = -kInfinity, tExit = kInfinity;
-  dvec3 normal(0.0);
+  dvec3 normal(0.0), exitNormal(0.0);
   for (int axis = 0; axis < 3; ++axis) {
     const double o = ray.origin[axis], d = ray.direction[axis];
     if (d == 0.0) {
@@ -119,9 +119,17 @@ void hitCube(double h, const Ray &ray, double tMax, Hit &hit) {
       normal = dvec3(0.0);
       normal[axis] = d > 0.0 ? -1.0 : 1.0;
     }
-    tExit = std::min(tExit, tFar);
+    if (tFar < tExit) {
+      tExit = tFar;
+      exitNormal = dvec3(0.0);
+      exitNormal[axis] = d > 0.0 ? 1.0 : -1.0;
+    }
   }
-  if (tEnter < tExit) consider(tEnter, normal, ray, tMax, hit);
+  if (!(tEnter < tExit)) return;
+  consider(tEnter, normal, ray, tMax, hit);
+  // A shadow ray that starts inside the box (a floor point under a box standing on it) leaves
+  // through a face, which blocks it as the entering one would: the shadow pass draws both.
+  if (hit.anySide) consider(tExit, exitNormal, ray, tMax, hit);
 }
 
 // A disc at height y of the given radius, facing `up` (+y) or −y.

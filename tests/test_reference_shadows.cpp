@@ -182,7 +182,7 @@ TEST(RasterShadows, ATessellatedConvexObjectDoesNotShadowItself) {
 }
 
 // The bottom edge of a box standing on a floor touches the floor, which must not shadow it; the
-// floor beside the box is lit on the light's side and shadowed on the other.
+// floor beside the box is lit on the light's side and shadowed on the other, and under it dark.
 TEST(RasterShadows, ABoxStandingOnAFloorIsLitAtItsBase) {
   Scene s = litScene(desc(MeshType::Plane));
   s.objects[0].mesh.planeSize = {4.0f, 4.0f};
@@ -201,6 +201,9 @@ TEST(RasterShadows, ABoxStandingOnAFloorIsLitAtItsBase) {
   EXPECT_EQ(rays->forObject(0).visibility(0, {1.0, 0.0, 0.0}, {0, 1, 0}, l, 0.0), 1.0);
   EXPECT_EQ(rays->forObject(0).visibility(0, {-1.0, 0.0, 0.0}, {0, 1, 0}, l, 0.0), 0.0);
   EXPECT_EQ(rays->forObject(0).visibility(0, {-1.9, 0.0, 0.0}, {0, 1, 0}, l, 0.0), 1.0);
+  // Under the box: the ray starts inside it and leaves through its top, which blocks it as the
+  // shadow pass's map does (box_on_plane.json's Gouraud floor vertices under the box were lit).
+  EXPECT_EQ(rays->forObject(0).visibility(0, {0.1, 0.0, 0.2}, {0, 1, 0}, l, 0.0), 0.0);
 }
 
 // The torus is not convex: its inner ring shadows the far side of the tube under a low light, and

@@ -1,6 +1,7 @@
 add_executable(shadelab
   shadelab/main.cpp
   shadelab/commands.cpp
+  shadelab/usage_error.cpp
   shadelab/cmd_render.cpp
   shadelab/cmd_info.cpp
   shadelab/cmd_reference.cpp

@@ -100,7 +100,8 @@ add_dependencies(shadelab_render shadelab_shaders)
 
 # The numerical hard-case checker (docs/robustness.md): renders, scans and compares with the CPU
 # reference; used by `shadelab check` and tests/test_hard_cases.cpp.
-shadelab_layer(check SOURCES checker.cpp LAYERS render reference image)
+shadelab_layer(check SOURCES checker.cpp check_report.cpp LAYERS render reference image
+               LIBS nlohmann_json::nlohmann_json)
 
 # The accuracy-and-cost study behind `shadelab bench` (docs/benchmarks.md): each pipeline's error
 # against a reference (the exact one where it can draw the scene) and its GPU time. (The performance

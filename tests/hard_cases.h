@@ -4,6 +4,7 @@
 #include <cctype>
 #include <string>
 
+#include "check/check_report.h"
 #include "check/checker.h"
 #include "gpu_fixture.h"
 #include "io/scene_loader.h"
@@ -29,7 +30,8 @@ inline const HardCase &hardCase(const std::string &file) {
 
 inline std::string describeAll(const CheckResult &r, const CheckOptions &o) {
   std::string s;
-  for (const MethodCheck &m : r.methods) s += "\n  " + describe(m, o);
+  for (const MethodCheck &m : r.methods)
+    s += "\n  " + describe(m, o) + "\n    " + describeDetails(m, o);
   return s;
 }
 

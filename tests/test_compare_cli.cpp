@@ -83,17 +83,17 @@ TEST_F(CompareCli, JsonHoldsEveryMetric) {
   EXPECT_EQ(j["height"], 8);
   EXPECT_EQ(j["mask"], "both");
   EXPECT_EQ(j["compared"], 64);
-  EXPECT_EQ(j["maxAbs"], 0.5);
-  EXPECT_EQ(j["worstX"], 3);
-  EXPECT_EQ(j["worstY"], 5);
+  EXPECT_EQ(j["max_abs"], 0.5);
+  EXPECT_EQ(j["worst_x"], 3);
+  EXPECT_EQ(j["worst_y"], 5);
   EXPECT_EQ(j["p99"], 0.5); // rank ceil(0.99 · 64) = 64: the largest of 64
-  EXPECT_EQ(j["coverageMismatch"], 64);
-  EXPECT_EQ(j["coverageFrom"], "both");
-  EXPECT_EQ(j["nonFinite"], 0);
+  EXPECT_EQ(j["coverage_mismatch"], 64);
+  EXPECT_EQ(j["coverage_from"], "both");
+  EXPECT_EQ(j["non_finite"], 0);
   const double rmse = std::sqrt((63 * 0.125 * 0.125 + 0.25) / (3.0 * 64));
   EXPECT_DOUBLE_EQ(j["rmse"].get<double>(), rmse);
   EXPECT_DOUBLE_EQ(j["psnr"].get<double>(), 20.0 * std::log10(2.0 / rmse));
-  EXPECT_FALSE(j.contains("maxError"));
+  EXPECT_FALSE(j.contains("max_error"));
 
   const CliRun same = shadelab("compare " + path("a.exr") + " " + path("a.exr") + " --json");
   ASSERT_EQ(same.status, 0) << same.output;
@@ -108,7 +108,7 @@ TEST_F(CompareCli, MaxErrorGateExitsThree) {
   EXPECT_EQ(r.status, 0) << r.output;
   r = shadelab(pair() + " --max-error 0.25 --json", false);
   EXPECT_EQ(r.status, 3) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(r.output)["withinMaxError"], false);
+  EXPECT_EQ(nlohmann::json::parse(r.output)["within_max_error"], false);
   EXPECT_NE(shadelab("compare --help").output.find("exit 3"), std::string::npos);
 }
 
@@ -147,13 +147,13 @@ TEST_F(CompareCli, AFileWithoutAlphaTakesTheOtherFilesCoverage) {
     r = shadelab("compare " + path("b.exr") + " " + path(name) + " --json --mask both", false);
     ASSERT_EQ(r.status, 0) << name << ": " << r.output;
     const nlohmann::json j = nlohmann::json::parse(r.output);
-    EXPECT_TRUE(j["coverageMismatch"].is_null()) << name << ": " << r.output;
-    EXPECT_EQ(j["coverageFrom"], "a") << name;
+    EXPECT_TRUE(j["coverage_mismatch"].is_null()) << name << ": " << r.output;
+    EXPECT_EQ(j["coverage_from"], "a") << name;
     EXPECT_EQ(j["compared"], 64) << name << ": the EXR's covered half";
   }
   r = shadelab("compare " + path("b.hdr") + " " + path("b.pfm") + " --json", false);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(nlohmann::json::parse(r.output)["coverageFrom"], "none") << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["coverage_from"], "none") << r.output;
   r = shadelab("compare " + path("b.hdr") + " " + path("b.pfm"), false);
   EXPECT_NE(r.output.find("coverage mismatch: n/a (neither file has an alpha channel"),
             std::string::npos)

@@ -1,5 +1,7 @@
 // shadelab check SCENE...: the numerical hard-case checker (engine/check/checker.h,
-// docs/robustness.md). One line per scene per pipeline; exit 0 only if every check passes.
+// docs/robustness.md). One short line per scene per pipeline (check_report.h; --verbose adds the
+// details below each), then "N passed, M failed"; or, with --json, one JSON document. Exit 0 only
+// if every check passes.
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -7,9 +9,12 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "apps/shadelab/commands.h"
+#include "check/check_report.h"
 #include "check/checker.h"
+#include "core/log.h"
 #include "image/image_io.h"
 #include "io/gltf_scene.h"
 
@@ -24,6 +29,7 @@ struct CheckCommandOptions {
   std::uint32_t naive = 0;
   std::string diffDir;
   std::string assetRoot;
+  bool json = false;
   DeviceOptions device;
 };
 
@@ -42,9 +48,15 @@ void writeDiffImages(const std::filesystem::path &dir, const std::string &name,
   }
 }
 
-// Checks one scene and prints a line per pipeline; true when every check passed.
-bool checkOne(GpuSession &s, const CheckCommandOptions &o, const std::string &path,
-              const Scene &scene, std::optional<ShadingMethod> only) {
+// The lines printed (or, with --json, the scenes' objects) so far.
+struct CheckTally {
+  std::size_t passed = 0, failed = 0; // pipelines
+  nlohmann::ordered_json scenes = nlohmann::ordered_json::array();
+};
+
+// Checks one scene and prints a line per pipeline (with --json: adds the scene's object).
+void checkOne(GpuSession &s, const CheckCommandOptions &o, const std::string &path,
+              const Scene &scene, std::optional<ShadingMethod> only, CheckTally &tally) {
   const HardCase *hardCase = findHardCase(path);
   CheckOptions options = hardCase ? hardCase->options : defaultCheckOptions(scene);
   if (only) options.methods = {*only};
@@ -52,15 +64,20 @@ bool checkOne(GpuSession &s, const CheckCommandOptions &o, const std::string &pa
   options.naive = o.naive;
   options.keepImages = !o.diffDir.empty();
   const CheckResult result = checkScene(s, scene, options);
+  const bool details = log::level() <= log::Level::Info; // -v, --verbose
   for (const MethodCheck &m : result.methods) {
-    const bool known = hardCase && !m.passed() && hardCase->knownToFail(m.method);
-    std::printf("%s %s%s\n", path.c_str(), describe(m, options).c_str(),
-                known ? fmt::format(" (known issue: {})", hardCase->knownIssue).c_str() : "");
+    ++(m.passed() ? tally.passed : tally.failed);
+    const std::string known = knownIssue(hardCase, m);
+    if (!o.json) {
+      std::printf("%s %s%s\n", path.c_str(), describe(m, options).c_str(),
+                  known.empty() ? "" : fmt::format(" (known issue: {})", known).c_str());
+      if (details) std::printf("  %s\n", describeDetails(m, options).c_str());
+    }
     if (!m.passed() && !o.diffDir.empty())
       writeDiffImages(o.diffDir, std::filesystem::path(path).stem().string(), m);
   }
+  if (o.json) tally.scenes.push_back(sceneCheckJson(path, result, options, hardCase));
   std::fflush(stdout);
-  return result.passed();
 }
 
 int runCheck(const CheckCommandOptions &o) {
@@ -79,10 +96,14 @@ int runCheck(const CheckCommandOptions &o) {
   GpuSession s;
   if (Result<void> ok = startSession(s, contextOptions(o.device)); !ok)
     return fail(ok.error().message);
-  bool allPassed = true;
+  CheckTally tally;
   for (std::size_t i = 0; i < scenes.size(); ++i)
-    allPassed = checkOne(s, o, o.scenes[i], scenes[i], *only) && allPassed;
-  return unlessValidationFailed(validationMessages(s), allPassed ? 0 : 1);
+    checkOne(s, o, o.scenes[i], scenes[i], *only, tally);
+  if (o.json)
+    std::printf("%s\n", checkReportJson(tally.scenes).dump(2).c_str());
+  else
+    std::printf("%zu passed, %zu failed\n", tally.passed, tally.failed);
+  return unlessValidationFailed(validationMessages(s), tally.failed == 0 ? 0 : kExitFailure);
 }
 
 void defineCheckOptions(CLI::App &cmd, CheckCommandOptions &o) {
@@ -93,11 +114,17 @@ void defineCheckOptions(CLI::App &cmd, CheckCommandOptions &o) {
   addShadingOption(cmd, o.shading, "check only this pipeline: flat, gouraud or phong");
   cmd.add_option("--tolerance", o.tolerance,
                  "override the tolerance on |gpu − ref| / max(1, |ref|)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteNumber(true));
   cmd.add_option("--diff-dir", o.diffDir,
                  "write gpu, reference and difference EXR images of failing checks here");
-  // Negative controls (gpu::kNaive* bits): for demonstrating that the checks can fail.
-  cmd.add_option("--naive", o.naive)->group("")->check(CLI::Range(0u, 15u));
+  // Shown in --help: a hidden option has no name in CLI11's errors (": Value 99 not in range").
+  cmd.add_option("--naive", o.naive,
+                 "negative control: render with the naive variants BITS (gpu::kNaive*, "
+                 "docs/robustness.md), which the cases that guard against them must fail")
+      ->check(CLI::Range(0u, 15u));
+  cmd.add_flag("--json", o.json,
+               "print one JSON document instead of the lines (docs/robustness.md lists its "
+               "fields)");
   addAssetRootOption(cmd, o.assetRoot);
   addDeviceOptions(cmd, o.device);
 }

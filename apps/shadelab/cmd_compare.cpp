@@ -20,8 +20,6 @@ namespace sl::app {
 
 namespace {
 
-constexpr int kExitMaxErrorExceeded = 3;
-
 struct CompareCommandOptions {
   std::string a, b;
   std::string mask = "all";
@@ -34,20 +32,6 @@ struct CompareCommandOptions {
   CLI::Option *maxErrorOption = nullptr; // given or not: a gate only when asked for
   CLI::Option *heatmapMaxOption = nullptr;
 };
-
-// CLI11's PositiveNumber prints its range as a 300-digit number and lets "nan" through.
-CLI::Validator finiteNumber(bool allowZero) {
-  return CLI::Validator(
-      [allowZero](std::string &text) -> std::string {
-        char *end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0 || (v == 0 && !allowZero))
-          return fmt::format("expected a {} number, got '{}'",
-                             allowZero ? "non-negative" : "positive", text);
-        return "";
-      },
-      allowZero ? ">=0" : ">0");
-}
 
 CompareMask parseMask(const std::string &name) {
   if (name == "both") return CompareMask::BothCovered;
@@ -123,18 +107,18 @@ void printJson(const CompareCommandOptions &o, const ImageF &a, const ImageMetri
   j["rmse"] = m.rmse;
   // JSON has no infinity: null stands for +inf (no error).
   j["psnr"] = std::isinf(m.psnr) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(m.psnr);
-  j["maxAbs"] = m.maxAbs;
-  j["worstX"] = m.worstX;
-  j["worstY"] = m.worstY;
+  j["max_abs"] = m.maxAbs;
+  j["worst_x"] = m.worstX;
+  j["worst_y"] = m.worstY;
   j["p99"] = m.p99;
-  // null: not available, a file had no alpha channel (coverageFrom says whose coverage was used).
-  j["coverageMismatch"] = coverageFrom == "both" ? nlohmann::ordered_json(m.coverageMismatch)
-                                                 : nlohmann::ordered_json(nullptr);
-  j["coverageFrom"] = coverageFrom;
-  j["nonFinite"] = m.nonFinite;
+  // null: not available, a file had no alpha channel (coverage_from says whose coverage was used).
+  j["coverage_mismatch"] = coverageFrom == "both" ? nlohmann::ordered_json(m.coverageMismatch)
+                                                  : nlohmann::ordered_json(nullptr);
+  j["coverage_from"] = coverageFrom;
+  j["non_finite"] = m.nonFinite;
   if (gate) {
-    j["maxError"] = o.maxError;
-    j["withinMaxError"] = passed;
+    j["max_error"] = o.maxError;
+    j["within_max_error"] = passed;
   }
   std::printf("%s\n", j.dump(2).c_str());
 }

@@ -1,6 +1,8 @@
 #include "apps/shadelab/commands.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -53,6 +55,19 @@ void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help) {
   cmd.add_option("--samples", samples, help)->check(CLI::Range(1, 64));
 }
 
+CLI::Validator finiteNumber(bool allowZero) {
+  return CLI::Validator(
+      [allowZero](std::string &text) -> std::string {
+        char *end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0 || (v == 0 && !allowZero))
+          return fmt::format("expected a {} number, got '{}'",
+                             allowZero ? "non-negative" : "positive", text);
+        return "";
+      },
+      allowZero ? ">=0" : ">0");
+}
+
 Result<void> applySize(const std::string &text, Output &output) {
   if (text.empty()) return {};
   unsigned w = 0, h = 0;
@@ -77,7 +92,7 @@ Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name)
 
 int fail(const std::string &message) {
   std::fprintf(stderr, "shadelab: error: %s\n", message.c_str());
-  return 1;
+  return kExitFailure;
 }
 
 int unlessValidationFailed(std::uint32_t validationMessages, int status) {

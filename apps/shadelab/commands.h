@@ -66,6 +66,10 @@ void addLinearFlag(CLI::App &cmd, bool &linear);
 void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &help);
 void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help);
 
+// A finite number >= 0 (allowZero) or > 0, for ->check(): CLI11's NonNegativeNumber and
+// PositiveNumber print their range as a 300-digit number and let "nan" through.
+CLI::Validator finiteNumber(bool allowZero);
+
 // --size WIDTHxHEIGHT: overrides the output size (each in 1..kMaxImageExtent); empty leaves it.
 Result<void> applySize(const std::string &text, Output &output);
 
@@ -74,7 +78,13 @@ Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name)
 
 // ---- messages and exit status -----------------------------------------------------------------
 
-// Prints "shadelab: error: MESSAGE" and returns the failure exit status.
+// The exit statuses (the footer of `shadelab --help` and README.md "Exit status" list them all;
+// a batch stopped by signal N exits with 128 + N, BatchReport::exitStatus).
+inline constexpr int kExitFailure = 1;          // the command ran and failed
+inline constexpr int kExitUsage = 2;            // the command line is wrong (usage_error.h)
+inline constexpr int kExitMaxErrorExceeded = 3; // compare --max-error: compared, over the limit
+
+// Prints "shadelab: error: MESSAGE" and returns kExitFailure.
 int fail(const std::string &message);
 
 // `status`, unless the Vulkan validation layer reported messages: then it says how many and

@@ -1,8 +1,10 @@
 // shadelab: one executable, one subcommand per job (render, info, reference, compare, check,
 // bench).
+#include <cstdio>
 #include <map>
 
 #include "apps/shadelab/commands.h"
+#include "apps/shadelab/usage_error.h"
 #include "core/log.h"
 
 namespace {
@@ -27,7 +29,7 @@ const CommandEntry kCommands[] = {
      "one) and NaN/Inf pixels. .exr/.hdr/.pfm are read as stored, linear float (.exr with alpha = "
      "coverage); 8-bit files (.png, .jpg, ...) are decoded from sRGB to linear. A file without "
      "alpha (.hdr, .pfm, shadelab's 8-bit files) takes the other's coverage, and coverage "
-     "mismatches are n/a. Exit status: 0 compared, 1 error, 3 --max-error exceeded",
+     "mismatches are n/a. Exit status: 0 compared, 1 error, 2 usage error, 3 --max-error exceeded",
      sl::app::compareCommand},
     {"check",
      "render scenes with each pipeline into float and check them: no NaN/Inf, no negatives, the "
@@ -47,6 +49,16 @@ const CommandEntry kCommands[] = {
      sl::app::batchCommand},
 };
 
+// The exit statuses, for `shadelab --help` (README.md "Exit status" says the same).
+const char *const kExitStatusFooter =
+    "Exit status:\n"
+    "  0        success\n"
+    "  1        failure: a bad scene or job file, a missing or unreadable file, a failed render, "
+    "a failed check\n"
+    "  2        usage error: an unknown command or option, a bad or missing option value\n"
+    "  3        compare --max-error: the images were compared and exceed the limit\n"
+    "  128+N    stopped by signal N (batch: 130 for SIGINT, 143 for SIGTERM)";
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -57,21 +69,21 @@ int main(int argc, char **argv) {
   app.set_version_flag("--version", "shadelab " SHADELAB_VERSION); // CMakeLists.txt project()
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "print what happens (device, pipelines, timings)");
-  app.failure_message([](const CLI::App *, const CLI::Error &e) {
-    return std::string("shadelab: error: ") + e.what() + " (see --help)\n";
-  });
   std::map<CLI::App *, sl::app::Command> commands;
   for (const CommandEntry &c : kCommands) {
     CLI::App *sub = app.add_subcommand(c.name, c.summary);
     commands[sub] = c.define(*sub);
   }
+  app.footer(kExitStatusFooter); // after the subcommands, which would inherit it
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e); // --help, --version
+    std::fprintf(stderr, "shadelab: error: %s\n", sl::app::usageErrorMessage(app, e).c_str());
+    return sl::app::kExitUsage;
   }
   if (verbose) sl::log::setLevel(sl::log::Level::Info);
   for (auto &[sub, run] : commands)
     if (sub->parsed()) return run();
-  return 1;
+  return sl::app::kExitUsage; // require_subcommand(1) makes this unreachable
 }

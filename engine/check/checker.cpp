@@ -250,14 +250,6 @@ MethodCheck checkImage(const Scene &scene, ShadingMethod method, const ImageF &g
   return m;
 }
 
-namespace {
-
-std::string formatVec(const glm::vec3 &v) {
-  return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.r, v.g, v.b);
-}
-
-} // namespace
-
 bool CheckResult::passed() const {
   return std::all_of(methods.begin(), methods.end(),
                      [](const MethodCheck &m) { return m.passed(); });
@@ -380,27 +372,6 @@ CheckResult checkScene(GpuSession &session, const Scene &original, const CheckOp
     result.methods.push_back(std::move(m));
   }
   return result;
-}
-
-std::string describe(const MethodCheck &m, const CheckOptions &o) {
-  std::string line = fmt::format("{:<7} {} nan {} inf {} neg {} over-bound {} (max {:.6g})",
-                                 toString(m.method), m.passed() ? "PASS" : "FAIL", m.scan.nan,
-                                 m.scan.inf, m.scan.negative, m.aboveBound, m.maxValue);
-  if (o.exactValue) line += fmt::format(" not-exact {}", m.notExact);
-  if (m.compared)
-    line += fmt::format("; max err {:.3g} (raw {:.3g}) p99.9 {:.3g}, {} of {} above {:g} ({} "
-                        "masked, {} in the shadow band, coverage diff {})",
-                        m.maxError, m.rawMaxError, m.p999Error, m.aboveTolerance, m.comparedPixels,
-                        o.tolerance, m.maskedPixels, m.shadowBandPixels, m.coverageDiff);
-  else
-    line += m.notCompared.empty() ? "; not compared" : "; not compared: " + m.notCompared;
-  if (m.worst)
-    line += fmt::format("; worst ({},{}) gpu {}", m.worst->pixel.x, m.worst->pixel.y,
-                        formatVec(m.worst->gpu)) +
-            (m.compared ? " ref " + formatVec(m.worst->reference) : "");
-  for (std::size_t i = 0; i < m.failures.size(); ++i)
-    line += (i == 0 ? " -- " : "; ") + m.failures[i];
-  return line;
 }
 
 // ---- the hard-case table ------------------------------------------------------------------------

@@ -155,11 +155,7 @@ glm::vec3 analyticBound(const Scene &scene, const std::vector<Mesh> *meshes = nu
 // pixel (an MSAA resolve would blend the sentinel into edge pixels).
 Scene withSentinelBackground(const Scene &scene);
 
-// One line for a pipeline's result, e.g.
-//   "phong   PASS nan 0 inf 0 neg 0 over-bound 0 (max 1.19); max err 0 (raw 0.00038) p99.9 0,
-//    0 of 2636 above 0.002 (248 masked, coverage diff 0); worst (47,17) gpu (..) ref (..)"
-// followed by " -- " and the reasons when it failed.
-std::string describe(const MethodCheck &check, const CheckOptions &options);
+// describe, describeDetails and checkJson (check_report.h) tell a MethodCheck.
 
 // ---- the hard-case table ------------------------------------------------------------------------
 

@@ -39,6 +39,11 @@ shadelab_test(test_compare_cli LIBS shadelab_image nlohmann_json::nlohmann_json
 target_compile_definitions(test_compare_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_compare_cli shadelab)
 
+shadelab_test(test_check_cli LIBS nlohmann_json::nlohmann_json fmt::fmt
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_check_cli.cpp)
+target_compile_definitions(test_check_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_check_cli shadelab shadelab_shaders)
+
 # The numerical hard-case suite (docs/robustness.md), one executable from a file per subject:
 # tests/hard/*.json through the checker and `shadelab check`, negative controls, the cases that
 # need more than a file, the detector and the bound, load-time errors and randomised scenes.

@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -415,6 +417,114 @@ TEST_F(Cli, BadOptionsAreOneLineErrors) {
     EXPECT_EQ(lineCount(r.output), 1) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
   }
+}
+
+// A wrong command line is one line on stderr that names what is wrong and suggests the nearest
+// name (as the scene loader does for a misspelt field), with exit status 2. CLI11's own texts
+// were "A subcommand is required" (106) and "The following arguments were not expected" (109).
+TEST_F(Cli, MisspeltCommandsAndOptionsAreNamedWithTheNearestAndExitTwo) {
+  const std::string render = "render " + scene("default.json") + " -o " + (dir / "x.png").string();
+  struct Case {
+    std::string args, line;
+  };
+  for (const Case &c : {
+           Case{"rendr x", "unknown command 'rendr'; did you mean 'render'?"},
+           Case{"chekc x", "unknown command 'chekc'; did you mean 'check'?"},
+           Case{"-v compar a b", "unknown command 'compar'; did you mean 'compare'?"},
+           Case{"frobnicate", "unknown command 'frobnicate'; expected one of: render, info, "
+                              "reference, compare, check, bench, view, batch"},
+           Case{"", "no command given; expected one of: render, info, reference, compare, check, "
+                    "bench, view, batch"},
+           Case{render + " --shadng phong",
+                "unknown option '--shadng' for 'render'; did you mean '--shading'?"},
+           Case{"render --ouput x.png " + scene("default.json"),
+                "unknown option '--ouput' for 'render'; did you mean '--output'?"},
+           Case{render + " --shading=phong --sampls=4",
+                "unknown option '--sampls' for 'render'; did you mean '--samples'?"},
+           Case{"check --tolerence 1 x.json",
+                "unknown option '--tolerence' for 'check'; did you mean '--tolerance'?"},
+           Case{render + " --verbos", "unknown option '--verbos' for 'render'; did you mean "
+                                      "'--verbose'?"},
+           Case{render + " --frobnicate",
+                "unknown option '--frobnicate' for 'render'; see 'shadelab render --help'"},
+           Case{render + " extra.json",
+                "unexpected argument 'extra.json' for 'render'; see 'shadelab render --help'"},
+       }) {
+    CliRun r = test::runShadelabStderr(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output, "shadelab: error: " + c.line + "\n") << c.args;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+// Every other usage error (a bad or missing value, a missing argument, excluded options) is one
+// line that names the option and the command, exit 2. `check --naive 99` said "error: : Value
+// 99…" (a hidden option has no name in CLI11's messages) and --tolerance -1 printed its range as
+// a 300-digit number.
+TEST_F(Cli, BadOptionValuesNameTheOptionAndExitTwo) {
+  const std::string s = scene("default.json"), out = " -o " + (dir / "x.png").string();
+  struct Case {
+    std::string args, names;
+  };
+  for (const Case &c : {
+           Case{"check --naive 99 " + s, "check: --naive: Value 99 not in range 0 to 15"},
+           Case{"check --tolerance -1 " + s, "check: --tolerance: expected a non-negative number, "
+                                             "got '-1'"},
+           Case{"check --tolerance nan " + s, "check: --tolerance: expected a non-negative"},
+           Case{"render " + s + out + " --samples 100", "render: --samples: Value 100 not in "
+                                                        "range 1 to 64"},
+           Case{"render " + s + out + " --samples four", "render: --samples: Value four"},
+           Case{"render " + s + " -o", "render: --output"},
+           Case{"render " + s, "render: --output is required"},
+           Case{"render", "render: scene is required"},
+           Case{"batch " + s + " --progress sideways", "batch: --progress: sideways not in"},
+           Case{"view " + s + " --no-hot-reload --shader-source shaders", "view: --shader-source "
+                                                                          "excludes "
+                                                                          "--no-hot-reload"},
+       }) {
+    CliRun r = test::runShadelabStderr(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_EQ(lineCount(r.output), 1) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.rfind("shadelab: error: " + c.names, 0), 0u) << c.args << "\n" << r.output;
+    EXPECT_LT(r.output.size(), 160u) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+// A command that ran and failed exits 1, whatever failed: a missing or bad scene, an unwritable
+// output, a check that does not pass. (They were 1 already; the usage errors were 105 to 114.)
+TEST_F(Cli, FailuresExitOne) {
+  const fs::path bad = dir / "bad.json";
+  std::ofstream(bad) << R"({ "objects": [ { "mesh": { "type": "sphere" }, "matrial": "m" } ] })";
+  for (const std::string &args : {
+           "render " + (dir / "nope.json").string() + " -o " + (dir / "x.png").string(),
+           "render " + bad.string() + " -o " + (dir / "x.png").string(),
+           "render " + scene("default.json") + " -o " + (dir / "no/such/x.png").string(),
+           "check " + (dir / "nope.json").string(),
+           "reference " + bad.string() + " -o " + (dir / "x.png").string(),
+           "batch " + (dir / "nope.json").string(),
+           "check --naive 2 --shading phong " + std::string(SHADELAB_SOURCE_DIR) +
+               "/tests/hard/renormalisation.json",
+       }) {
+    CliRun r = test::runShadelabStderr(args);
+    EXPECT_EQ(r.status, 1) << args << "\n" << r.output;
+  }
+}
+
+// The exit statuses are listed, the same, in the footer of `shadelab --help` and in README.md's
+// table, and the subcommands' help does not repeat them.
+TEST_F(Cli, HelpAndReadmeListTheSameExitStatuses) {
+  const CliRun help = shadelab("--help");
+  ASSERT_EQ(help.status, 0) << help.output;
+  std::ifstream in(std::string(SHADELAB_SOURCE_DIR) + "/README.md");
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(readme.find("## Exit status"), std::string::npos);
+  for (const char *code : {"0", "1", "2", "3", "128+N"}) {
+    EXPECT_NE(help.output.find(std::string("\n  ") + code + " "), std::string::npos) << code << "\n"
+                                                                                     << help.output;
+    EXPECT_NE(readme.find(std::string("| ") + code + " |"), std::string::npos) << code;
+  }
+  EXPECT_EQ(shadelab("render --help").output.find("Exit status:"), std::string::npos);
 }
 
 // A glTF model renders directly (framing camera, default light rig); --camera picks one of the

@@ -1,10 +1,12 @@
-// `shadelab compare` end to end: metrics printed as lines or JSON, exit 0 whenever it compared, 3
-// when --max-error is exceeded, one-line errors for bad input, and the heat-map file.
+// `shadelab compare` end to end: metrics printed as lines or JSON (snake_case keys), exit 0
+// whenever it compared, 3 when --max-error is exceeded, one-line errors for bad input (1 for a
+// file it cannot compare, 2 for a wrong command line), and the heat-map file.
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,6 +15,7 @@
 #include "image/image_io.h"
 
 #include "corrupt_png.h"
+#include "json_keys.h"
 #include "run_command.h"
 
 namespace sl {
@@ -167,24 +170,51 @@ TEST_F(CompareCli, AFileWithoutAlphaTakesTheOtherFilesCoverage) {
   for (const glm::vec4 &p : img->pixels) EXPECT_EQ(p, glm::vec4(0, 0, 0, 1)) << "no magenta";
 }
 
+// A wrong command line (exit 2) names the option at fault; a file that cannot be compared is a
+// failure (exit 1); neither is the gate's 3.
 TEST_F(CompareCli, BadInputIsAOneLineError) {
-  for (const std::string &args :
-       {"compare " + path("missing.exr") + " " + path("a.exr"),
-        "compare " + path("a.exr") + " " + path("small.exr"), pair() + " --mask sideways",
-        pair() + " --peak 0", pair() + " --max-error -1", "compare " + path("a.exr"),
-        pair() + " --heatmap " + path("no/such/folder/heat.png")}) {
-    const CliRun r = shadelab(args);
-    EXPECT_NE(r.status, 0) << args;
-    EXPECT_NE(r.status, 3) << args;
-    EXPECT_EQ(lineCount(r.output), 1) << args << "\n" << r.output;
+  struct Case {
+    std::string args;
+    int status;
+    std::string names; // what the line must name
+  };
+  for (const Case &c :
+       {Case{"compare " + path("missing.exr") + " " + path("a.exr"), 1,
+             "missing.exr: no such file"},
+        Case{"compare " + path("a.exr") + " " + path("small.exr"), 1,
+             "images differ in size: 16x8 vs 4x4"},
+        Case{pair() + " --heatmap " + path("no/such/folder/heat.png"), 1, "no/such/folder"},
+        Case{pair() + " --mask sideways", 2, "--mask: sideways"},
+        Case{pair() + " --peak 0", 2, "--peak: expected a positive number"},
+        Case{pair() + " --max-error -1", 2, "--max-error: expected a non-negative"},
+        Case{"compare " + path("a.exr"), 2, "compare: b is required"},
+        Case{pair() + " --max-eror 1", 2,
+             "unknown option '--max-eror' for 'compare'; did you mean "
+             "'--max-error'?"}}) {
+    const CliRun r = shadelab(c.args);
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.output;
+    EXPECT_EQ(lineCount(r.output), 1) << c.args << "\n" << r.output;
     EXPECT_EQ(r.output.rfind("shadelab: error: ", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find(c.names), std::string::npos) << c.args << "\n" << r.output;
   }
-  const CliRun sizes = shadelab("compare " + path("a.exr") + " " + path("small.exr"));
-  EXPECT_NE(sizes.output.find("images differ in size: 16x8 vs 4x4"), std::string::npos)
-      << sizes.output;
-  EXPECT_NE(shadelab("compare " + path("missing.exr") + " " + path("a.exr"))
-                .output.find("missing.exr: no such file"),
-            std::string::npos);
+}
+
+// Every key of compare --json, with the gate's keys and with a file without alpha, is snake_case
+// (they were camelCase: maxAbs, coverageFrom, withinMaxError, …).
+TEST_F(CompareCli, JsonKeysAreSnakeCase) {
+  Result<ImageF> b = readImage(path("b.exr"));
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  ASSERT_TRUE(writeImage(path("b.pfm"), *b).ok());
+  for (const std::string &args : {pair() + " --json --max-error 0.25",
+                                  "compare " + path("a.exr") + " " + path("b.pfm") + " --json"}) {
+    const CliRun r = shadelab(args, false);
+    ASSERT_TRUE(r.status == 0 || r.status == 3) << args << "\n" << r.output;
+    const nlohmann::json j = nlohmann::json::parse(r.output, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << r.output;
+    EXPECT_EQ(test::keysNotSnakeCase(j), std::vector<std::string>{}) << r.output;
+    EXPECT_TRUE(j.contains("max_abs") && j.contains("coverage_from") && j.contains("non_finite"))
+        << r.output;
+  }
 }
 
 // A broken PNG: stderr is the one error line, naming the file, with libpng's reason once

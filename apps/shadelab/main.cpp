@@ -33,7 +33,8 @@ const CommandEntry kCommands[] = {
      sl::app::compareCommand},
     {"check",
      "render scenes with each pipeline into float and check them: no NaN/Inf, no negatives, the "
-     "analytic bound, and the CPU reference (docs/robustness.md)",
+     "analytic bound, and the CPU reference (docs/robustness.md); one line per scene and "
+     "pipeline, then 'N passed, M failed' (-v: the details; --json: one JSON document)",
      sl::app::checkCommand},
     {"bench",
      "measure each pipeline's error against the exact reference and its GPU time, across "
@@ -68,7 +69,8 @@ int main(int argc, char **argv) {
   app.fallthrough(); // subcommands inherit it: `shadelab render ... -v` works too
   app.set_version_flag("--version", "shadelab " SHADELAB_VERSION); // CMakeLists.txt project()
   bool verbose = false;
-  app.add_flag("-v,--verbose", verbose, "print what happens (device, pipelines, timings)");
+  app.add_flag("-v,--verbose", verbose,
+               "print what happens (device, pipelines, timings) and check's details");
   std::map<CLI::App *, sl::app::Command> commands;
   for (const CommandEntry &c : kCommands) {
     CLI::App *sub = app.add_subcommand(c.name, c.summary);

@@ -35,6 +35,7 @@
 #include "io/scene_loader.h"
 #include "render/scene_reuse.h"
 
+#include "json_keys.h"
 #include "run_command.h"
 
 extern char **environ;
@@ -530,6 +531,7 @@ TEST_F(BatchCli, BrokenJobIsReportedTheOthersRenderAndResumeRendersNothingNew) {
   ASSERT_TRUE(s.is_object());
   EXPECT_EQ(s["status"], "failed");
   EXPECT_EQ(s["exit_status"], 1);
+  EXPECT_EQ(test::keysNotSnakeCase(s), std::vector<std::string>{}) << "one JSON naming style";
   EXPECT_EQ(s["rendered"], 7);
   ASSERT_EQ(s["jobs"].size(), 3u);
   EXPECT_EQ(s["jobs"][0]["status"], "ok");

@@ -459,8 +459,8 @@ TEST_F(Cli, MisspeltCommandsAndOptionsAreNamedWithTheNearestAndExitTwo) {
 
 // Every other usage error (a bad or missing value, a missing argument, excluded options) is one
 // line that names the option and the command, exit 2. `check --naive 99` said "error: : Value
-// 99…" (a hidden option has no name in CLI11's messages) and --tolerance -1 printed its range as
-// a 300-digit number.
+// 99…" (a hidden option has no name in CLI11's messages), --tolerance -1 printed its range as a
+// 300-digit number, and a bad --size or --shading was found only when the command ran (exit 1).
 TEST_F(Cli, BadOptionValuesNameTheOptionAndExitTwo) {
   const std::string s = scene("default.json"), out = " -o " + (dir / "x.png").string();
   struct Case {
@@ -474,6 +474,13 @@ TEST_F(Cli, BadOptionValuesNameTheOptionAndExitTwo) {
            Case{"render " + s + out + " --samples 100", "render: --samples: Value 100 not in "
                                                         "range 1 to 64"},
            Case{"render " + s + out + " --samples four", "render: --samples: Value four"},
+           Case{"render " + s + out + " --size 0x10", "render: --size: 0x10 is outside 1.."},
+           Case{"reference " + s + out + " --size 10", "reference: --size: expected "
+                                                       "WIDTHxHEIGHT, got '10'"},
+           Case{"view " + s + " --size 10x", "view: --size: expected WIDTHxHEIGHT"},
+           Case{"render " + s + out + " --shading toon", "render: --shading: unknown method "
+                                                         "'toon' (flat, gouraud, phong)"},
+           Case{"check --shading toon " + s, "check: --shading: unknown method 'toon'"},
            Case{"render " + s + " -o", "render: --output"},
            Case{"render " + s, "render: --output is required"},
            Case{"render", "render: scene is required"},

@@ -92,7 +92,8 @@ void defineViewOptions(CLI::App &cmd, ViewCliOptions &o) {
                    "scene file (JSON, docs/scene-format.md) or glTF model (.gltf, .glb)");
   addShadingOption(cmd, o.shading,
                    "override every object's method at start: flat, gouraud or phong");
-  cmd.add_option("--size", o.size, "initial window size, WIDTHxHEIGHT (default: the scene's)");
+  cmd.add_option("--size", o.size, "initial window size, WIDTHxHEIGHT (default: the scene's)")
+      ->check(sizeValidator());
   addSamplesOption(cmd, o.samples, "MSAA samples per pixel (overrides output.samples)");
   cmd.add_flag("--no-vsync", o.noVsync, "present without waiting for vertical blank");
   cmd.add_flag("--no-ui", o.noUi, "start with the ImGui panel hidden (H toggles it)");

@@ -10,6 +10,39 @@
 
 namespace sl::app {
 
+namespace {
+
+// WIDTHxHEIGHT, each in 1..kMaxImageExtent.
+Result<glm::uvec2> parseSize(const std::string &text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Error{fmt::format("expected WIDTHxHEIGHT, got '{}'", text)};
+  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
+    return Error{fmt::format("{}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
+  return glm::uvec2(w, h);
+}
+
+Result<std::optional<ShadingMethod>> parseShading(const std::string &name) {
+  if (name.empty()) return std::optional<ShadingMethod>();
+  const std::optional<ShadingMethod> method = parseShadingMethod(name);
+  if (!method) return Error{fmt::format("unknown method '{}' (flat, gouraud, phong)", name)};
+  return method;
+}
+
+// A check that runs `parse` on the value while the line is parsed, so that a bad value is a usage
+// error (exit 2) named by its option, before the command runs.
+template <class T> CLI::Validator checkedBy(Result<T> (*parse)(const std::string &)) {
+  return CLI::Validator(
+      [parse](std::string &text) {
+        const Result<T> parsed = parse(text);
+        return parsed ? std::string() : parsed.error().message;
+      },
+      "");
+}
+
+} // namespace
+
 void addDeviceOptions(CLI::App &cmd, DeviceOptions &o) {
   cmd.add_option("--device", o.device,
                  "Vulkan device: index or part of the name (see `shadelab info`); default: "
@@ -39,7 +72,7 @@ void addOutputOption(CLI::App &cmd, std::string &output, const std::string &help
 }
 
 void addOutputSizeOption(CLI::App &cmd, std::string &size) {
-  cmd.add_option("--size", size, "override the output size, WIDTHxHEIGHT");
+  cmd.add_option("--size", size, "override the output size, WIDTHxHEIGHT")->check(sizeValidator());
 }
 
 void addLinearFlag(CLI::App &cmd, bool &linear) {
@@ -48,7 +81,7 @@ void addLinearFlag(CLI::App &cmd, bool &linear) {
 }
 
 void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &help) {
-  cmd.add_option("--shading", shading, help);
+  cmd.add_option("--shading", shading, help)->check(checkedBy(parseShading));
 }
 
 void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help) {
@@ -68,25 +101,20 @@ CLI::Validator finiteNumber(bool allowZero) {
       allowZero ? ">=0" : ">0");
 }
 
+CLI::Validator sizeValidator() { return checkedBy(parseSize); }
+
 Result<void> applySize(const std::string &text, Output &output) {
   if (text.empty()) return {};
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
-  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
-    return Error{
-        fmt::format("--size: {}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
-  output.width = w;
-  output.height = h;
+  const Result<glm::uvec2> size = parseSize(text);
+  if (!size) return Error{"--size: " + size.error().message};
+  output.width = size.value().x;
+  output.height = size.value().y;
   return {};
 }
 
 Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name) {
-  if (name.empty()) return std::optional<ShadingMethod>();
-  const std::optional<ShadingMethod> method = parseShadingMethod(name);
-  if (!method)
-    return Error{fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", name)};
+  Result<std::optional<ShadingMethod>> method = parseShading(name);
+  if (!method) return Error{"--shading: " + method.error().message};
   return method;
 }
 

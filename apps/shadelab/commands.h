@@ -71,9 +71,14 @@ void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help);
 CLI::Validator finiteNumber(bool allowZero);
 
 // --size WIDTHxHEIGHT: overrides the output size (each in 1..kMaxImageExtent); empty leaves it.
+// The options addOutputSizeOption adds (and any with ->check(sizeValidator())) are checked while
+// the line is parsed, so that a bad size is a usage error; applySize then only fails for a text
+// that no option checked.
 Result<void> applySize(const std::string &text, Output &output);
+CLI::Validator sizeValidator();
 
-// --shading NAME: the method, or none for an empty name.
+// --shading NAME: the method, or none for an empty name (addShadingOption checks the name while
+// the line is parsed).
 Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name);
 
 // ---- messages and exit status -----------------------------------------------------------------

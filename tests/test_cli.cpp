@@ -485,6 +485,7 @@ TEST_F(Cli, BadOptionValuesNameTheOptionAndExitTwo) {
            Case{"render " + s, "render: --output is required"},
            Case{"render", "render: scene is required"},
            Case{"batch " + s + " --progress sideways", "batch: --progress: sideways not in"},
+           Case{"batch " + s + " --shard 4/4", "batch: --shard: I must be < N"},
            Case{"view " + s + " --no-hot-reload --shader-source shaders", "view: --shader-source "
                                                                           "excludes "
                                                                           "--no-hot-reload"},

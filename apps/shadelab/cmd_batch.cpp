@@ -45,16 +45,16 @@ Result<void> writeSummary(const fs::path &path, const std::string &text) {
 }
 
 int runBatchCommand(const BatchCommandOptions &o) {
+  Shard shard;
+  if (!o.shard.empty()) { // before the job file: a wrong command line is reported first
+    Result<Shard> parsed = parseShard(o.shard);
+    if (!parsed) return failUsage("batch: " + parsed.error().message);
+    shard = *parsed;
+  }
   Result<JobFile> file = loadJobFile(o.jobFile);
   if (!file) return fail(file.error().message);
   Result<std::vector<WorkItem>> items = workItems(*file, o.out);
   if (!items) return fail(items.error().message);
-  Shard shard;
-  if (!o.shard.empty()) {
-    Result<Shard> parsed = parseShard(o.shard);
-    if (!parsed) return fail(parsed.error().message);
-    shard = *parsed;
-  }
   const ItemRange range = shardRange(items->size(), shard);
   const std::span<const WorkItem> slice(items->data() + range.begin, range.end - range.begin);
 

@@ -123,6 +123,11 @@ int fail(const std::string &message) {
   return kExitFailure;
 }
 
+int failUsage(const std::string &message) {
+  fail(message);
+  return kExitUsage;
+}
+
 int unlessValidationFailed(std::uint32_t validationMessages, int status) {
   if (validationMessages > 0)
     return fail(fmt::format("{} Vulkan validation messages (see above)", validationMessages));

@@ -91,6 +91,9 @@ inline constexpr int kExitMaxErrorExceeded = 3; // compare --max-error: compared
 
 // Prints "shadelab: error: MESSAGE" and returns kExitFailure.
 int fail(const std::string &message);
+// The same for a wrong command line found only when the command runs (a value CLI11 cannot check
+// alone): returns kExitUsage. MESSAGE starts with the command and the option ("batch: --shard: …").
+int failUsage(const std::string &message);
 
 // `status`, unless the Vulkan validation layer reported messages: then it says how many and
 // fails.

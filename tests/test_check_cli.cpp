@@ -80,7 +80,9 @@ TEST(CheckCli, VerboseAddsTheDetailsBelowEachLine) {
   for (std::size_t i = 1; i < 6; i += 2) {
     // Every value is exactly 0 here, so none is NaN, Inf, negative or over the bound.
     EXPECT_EQ(out[i].rfind("  nan 0 inf 0 neg 0 over-bound 0 (max 0, bound (", 0), 0u) << out[i];
-    EXPECT_NE(out[i].find(" masked, coverage diff 0; worst ("), std::string::npos) << out[i];
+    EXPECT_NE(out[i].find(" masked (0 in the shadow band), coverage diff 0; worst ("),
+              std::string::npos)
+        << out[i];
   }
 }
 
@@ -105,12 +107,29 @@ TEST(CheckCli, JsonHoldsEveryFieldAndAgreesWithTheLines) {
 
   const std::vector<std::string> out = lines(text.output);
   ASSERT_EQ(out.size(), 7u) << text.output;
-  const char *fields[] = {
-      "method",        "passed",          "failures",    "known_issue",     "nan",
-      "inf",           "negative",        "above_bound", "bound",           "max_value",
-      "not_exact",     "compared",        "tolerance",   "compared_pixels", "masked_pixels",
-      "coverage_diff", "above_tolerance", "max_error",   "p999_error",      "raw_max_error",
-      "worst"};
+  const char *fields[] = {"method",
+                          "passed",
+                          "failures",
+                          "known_issue",
+                          "nan",
+                          "inf",
+                          "negative",
+                          "above_bound",
+                          "bound",
+                          "max_value",
+                          "not_exact",
+                          "compared",
+                          "not_compared",
+                          "tolerance",
+                          "compared_pixels",
+                          "masked_pixels",
+                          "shadow_band_pixels",
+                          "coverage_diff",
+                          "above_tolerance",
+                          "max_error",
+                          "p999_error",
+                          "raw_max_error",
+                          "worst"};
   for (std::size_t s = 0; s < 2; ++s) {
     const nlohmann::json &scene = doc["scenes"][s];
     EXPECT_EQ(scene["scene"], hard(s == 0 ? "light_behind.json" : "renormalisation.json"));

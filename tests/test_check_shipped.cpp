@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "check/check_report.h"
 #include "check/checker.h"
 #include "io/scene_loader.h"
 #include "gpu_fixture.h"

@@ -107,7 +107,7 @@ TEST(CheckCommand, OneLinePerScenePerPipelineAndTheExitStatus) {
   const CliRun ok = shadelab("check " + a + " " + b);
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(countOf(ok.output, " PASS "), 6u) << ok.output;
-  EXPECT_EQ(countOf(ok.output, "\n"), 6u) << ok.output;
+  EXPECT_EQ(countOf(ok.output, "\n"), 7u) << ok.output; // and the summary
 
   const CliRun one = shadelab("check --shading phong --tolerance 0.01 " + b);
   EXPECT_EQ(one.status, 0) << one.output;
@@ -117,7 +117,7 @@ TEST(CheckCommand, OneLinePerScenePerPipelineAndTheExitStatus) {
   const CliRun naive = shadelab("check --naive 2 --shading phong " + b);
   EXPECT_EQ(naive.status, 1) << naive.output;
   EXPECT_EQ(countOf(naive.output, " FAIL "), 1u) << naive.output;
-  EXPECT_NE(naive.output.find("worst ("), std::string::npos) << naive.output;
+  EXPECT_NE(naive.output.find(" -- "), std::string::npos) << naive.output;
 
   const CliRun missing = shadelab("check " + hardScenePath("no_such_case.json"));
   EXPECT_EQ(missing.status, 1);

@@ -1,12 +1,47 @@
 #include "apps/shadelab/commands.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
 #include "io/scene_loader.h"
 
 namespace sl::app {
+
+namespace {
+
+// WIDTHxHEIGHT, each in 1..kMaxImageExtent.
+Result<glm::uvec2> parseSize(const std::string &text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    return Error{fmt::format("expected WIDTHxHEIGHT, got '{}'", text)};
+  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
+    return Error{fmt::format("{}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
+  return glm::uvec2(w, h);
+}
+
+Result<std::optional<ShadingMethod>> parseShading(const std::string &name) {
+  if (name.empty()) return std::optional<ShadingMethod>();
+  const std::optional<ShadingMethod> method = parseShadingMethod(name);
+  if (!method) return Error{fmt::format("unknown method '{}' (flat, gouraud, phong)", name)};
+  return method;
+}
+
+// A check that runs `parse` on the value while the line is parsed, so that a bad value is a usage
+// error (exit 2) named by its option, before the command runs.
+template <class T> CLI::Validator checkedBy(Result<T> (*parse)(const std::string &)) {
+  return CLI::Validator(
+      [parse](std::string &text) {
+        const Result<T> parsed = parse(text);
+        return parsed ? std::string() : parsed.error().message;
+      },
+      "");
+}
+
+} // namespace
 
 void addDeviceOptions(CLI::App &cmd, DeviceOptions &o) {
   cmd.add_option("--device", o.device,
@@ -37,7 +72,7 @@ void addOutputOption(CLI::App &cmd, std::string &output, const std::string &help
 }
 
 void addOutputSizeOption(CLI::App &cmd, std::string &size) {
-  cmd.add_option("--size", size, "override the output size, WIDTHxHEIGHT");
+  cmd.add_option("--size", size, "override the output size, WIDTHxHEIGHT")->check(sizeValidator());
 }
 
 void addLinearFlag(CLI::App &cmd, bool &linear) {
@@ -46,38 +81,51 @@ void addLinearFlag(CLI::App &cmd, bool &linear) {
 }
 
 void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &help) {
-  cmd.add_option("--shading", shading, help);
+  cmd.add_option("--shading", shading, help)->check(checkedBy(parseShading));
 }
 
 void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help) {
   cmd.add_option("--samples", samples, help)->check(CLI::Range(1, 64));
 }
 
+CLI::Validator finiteNumber(bool allowZero) {
+  return CLI::Validator(
+      [allowZero](std::string &text) -> std::string {
+        char *end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0 || (v == 0 && !allowZero))
+          return fmt::format("expected a {} number, got '{}'",
+                             allowZero ? "non-negative" : "positive", text);
+        return "";
+      },
+      allowZero ? ">=0" : ">0");
+}
+
+CLI::Validator sizeValidator() { return checkedBy(parseSize); }
+
 Result<void> applySize(const std::string &text, Output &output) {
   if (text.empty()) return {};
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    return Error{fmt::format("--size: expected WIDTHxHEIGHT, got '{}'", text)};
-  if (w < 1 || h < 1 || w > kMaxImageExtent || h > kMaxImageExtent)
-    return Error{
-        fmt::format("--size: {}x{} is outside 1..{} in each dimension", w, h, kMaxImageExtent)};
-  output.width = w;
-  output.height = h;
+  const Result<glm::uvec2> size = parseSize(text);
+  if (!size) return Error{"--size: " + size.error().message};
+  output.width = size.value().x;
+  output.height = size.value().y;
   return {};
 }
 
 Result<std::optional<ShadingMethod>> parseShadingOption(const std::string &name) {
-  if (name.empty()) return std::optional<ShadingMethod>();
-  const std::optional<ShadingMethod> method = parseShadingMethod(name);
-  if (!method)
-    return Error{fmt::format("--shading: unknown method '{}' (flat, gouraud, phong)", name)};
+  Result<std::optional<ShadingMethod>> method = parseShading(name);
+  if (!method) return Error{"--shading: " + method.error().message};
   return method;
 }
 
 int fail(const std::string &message) {
   std::fprintf(stderr, "shadelab: error: %s\n", message.c_str());
-  return 1;
+  return kExitFailure;
+}
+
+int failUsage(const std::string &message) {
+  fail(message);
+  return kExitUsage;
 }
 
 int unlessValidationFailed(std::uint32_t validationMessages, int status) {

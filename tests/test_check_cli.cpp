@@ -88,7 +88,8 @@ TEST(CheckCli, VerboseAddsTheDetailsBelowEachLine) {
 
 // The text line's numbers, from the JSON object of the same pipeline.
 std::string lineFromJson(const nlohmann::json &m) {
-  return fmt::format("{} ({} of {} above {:g})", fmt::format("{:.3g}", m["max_error"].get<float>()),
+  return fmt::format("{} ({} of {} above {:.2g})",
+                     fmt::format("{:.3g}", m["max_error"].get<float>()),
                      m["above_tolerance"].get<std::size_t>(),
                      m["compared_pixels"].get<std::size_t>(), m["tolerance"].get<float>());
 }

@@ -467,7 +467,7 @@ TEST_F(Cli, BadOptionValuesNameTheOptionAndExitTwo) {
     std::string args, names;
   };
   for (const Case &c : {
-           Case{"check --naive 99 " + s, "check: --naive: Value 99 not in range 0 to 15"},
+           Case{"check --naive 99 " + s, "check: --naive: Value 99 not in range 0 to 63"},
            Case{"check --tolerance -1 " + s, "check: --tolerance: expected a non-negative number, "
                                              "got '-1'"},
            Case{"check --tolerance nan " + s, "check: --tolerance: expected a non-negative"},

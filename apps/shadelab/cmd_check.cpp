@@ -13,6 +13,7 @@
 
 #include "apps/shadelab/commands.h"
 #include "check/check_report.h"
+#include "abi/negative_controls.h"
 #include "check/checker.h"
 #include "core/log.h"
 #include "image/image_io.h"
@@ -124,7 +125,7 @@ void defineCheckOptions(CLI::App &cmd, CheckCommandOptions &o) {
   cmd.add_option("--naive", o.naive,
                  "negative control: render with the naive variants BITS (gpu::kNaive*, "
                  "docs/robustness.md), which the cases that guard against them must fail")
-      ->check(CLI::Range(0u, 15u));
+      ->check(CLI::Range(0u, gpu::kNaiveAll));
   cmd.add_flag("--json", o.json,
                "print one JSON document instead of the lines (docs/robustness.md lists its "
                "fields)");

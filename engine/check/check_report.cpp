@@ -20,7 +20,7 @@ float largest(const glm::vec3 &v) { return std::max({v.r, v.g, v.b}); }
 // What the comparison (or, without one, the value rules) found, in a few words.
 std::string outcome(const MethodCheck &m, const CheckOptions &o) {
   if (m.compared)
-    return fmt::format("max err {:.3g} ({} of {} above {:g})", m.maxError, m.aboveTolerance,
+    return fmt::format("max err {:.3g} ({} of {} above {:.2g})", m.maxError, m.aboveTolerance,
                        m.comparedPixels, m.tolerance);
   if (o.exactValue)
     return fmt::format("exact {:g}: {} of {} differ", *o.exactValue, m.notExact, m.scan.covered);
@@ -38,7 +38,7 @@ Json number(float v) {
 Json vec3(const glm::vec3 &v) { return Json::array({number(v.r), number(v.g), number(v.b)}); }
 
 // The comparison's fields, null when it did not run.
-void addComparison(Json &j, const MethodCheck &m, const CheckOptions &o) {
+void addComparison(Json &j, const MethodCheck &m) {
   auto ifCompared = [&](Json value) { return m.compared ? value : Json(nullptr); };
   j["compared"] = m.compared;
   j["tolerance"] = ifCompared(number(m.tolerance));
@@ -100,7 +100,7 @@ Json checkJson(const MethodCheck &m, const CheckOptions &o, const std::string &k
   j["bound"] = vec3(m.bound);
   j["max_value"] = number(m.maxValue);
   j["not_exact"] = o.exactValue ? Json(m.notExact) : Json(nullptr);
-  addComparison(j, m, o);
+  addComparison(j, m);
   j["worst"] = nullptr;
   if (m.worst)
     j["worst"] = {{"pixel", {m.worst->pixel.x, m.worst->pixel.y}},

@@ -16,5 +16,6 @@ const uint kNaiveNoDistanceClamp = 4u; // attenuation: no minimum distance, no d
 const uint kNaiveHalfRangeAngle = 8u;  // per-fragment mapping: the lecture's u = acos(x/r)/2π
 const uint kNaiveNoInterpolantClamp = 16u; // Gouraud: the interpolated colour as it is (may be < 0)
 const uint kNaiveModelMatrixNormals = 32u; // normals by the model matrix, not its inverse-transpose
+const uint kNaiveAll = 63u;                // every bit above (`shadelab check --naive` accepts these)
 
 #endif

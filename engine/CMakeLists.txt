@@ -69,7 +69,7 @@ find_package(TinyGLTF REQUIRED)
 shadelab_layer(io
   SOURCES json_reader.cpp asset_root.cpp
           scene_loader.cpp scene_values.cpp scene_lights.cpp scene_materials.cpp scene_objects.cpp
-          scene_environment.cpp scene_writer.cpp
+          scene_environment.cpp scene_overrides.cpp scene_writer.cpp
           gltf_import.cpp gltf_budget.cpp gltf_messages.cpp gltf_json.cpp gltf_container.cpp gltf_schema.cpp
           gltf_files.cpp gltf_ignored.cpp gltf_accessors.cpp gltf_meshes.cpp gltf_materials.cpp
           gltf_nodes.cpp gltf_scene.cpp

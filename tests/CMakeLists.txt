@@ -37,6 +37,7 @@ add_test(NAME CodeSize.CheckReportsLongFunctionsAndFiles
 
 shadelab_test(test_text LIBS shadelab_core SOURCES test_text.cpp)
 shadelab_test(test_scene_loader LIBS shadelab_io SOURCES test_scene_loader.cpp)
+shadelab_test(test_scene_overrides LIBS shadelab_io SOURCES test_scene_overrides.cpp)
 shadelab_test(test_scene_warnings LIBS shadelab_io SOURCES test_scene_warnings.cpp)
 shadelab_test(test_primitives LIBS shadelab_scene SOURCES test_primitives.cpp)
 shadelab_test(test_raster_reference LIBS shadelab_reference SOURCES test_raster_reference.cpp)

@@ -29,6 +29,7 @@ struct BatchCommandOptions {
   std::string summary;
   std::string progress = "auto";
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
   DeviceOptions device;
 };
 
@@ -70,6 +71,7 @@ int runBatchCommand(const BatchCommandOptions &o) {
                              .progress = progressStyle(o.progress),
                              .shard = shard,
                              .assetRoot = o.assetRoot,
+                             .overrides = o.overrides,
                              .pngCompression = o.pngCompression};
   const BatchReport report = runBatch(*file, slice, options);
   const std::string summary = batchSummaryJson(*file, report);
@@ -112,6 +114,7 @@ void defineBatchOptions(CLI::App &cmd, BatchCommandOptions &o) {
                  "auto (a bar on a terminal, else log lines), bar, log or none")
       ->check(CLI::IsMember({"auto", "bar", "log", "none"}));
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
   addDeviceOptions(cmd, o.device);
 }
 

@@ -17,6 +17,7 @@ struct BenchCliOptions {
   int frames = 20;
   std::string section = "all";
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
   DeviceOptions device;
 };
 
@@ -29,7 +30,7 @@ int runBenchCommand(const BenchCliOptions &o) {
   options.sweeps = o.section != "effects";
   options.effects = o.section != "sweeps";
   options.device = contextOptions(o.device);
-  options.load = loadOptions(o.assetRoot);
+  options.load = loadOptions(o.assetRoot, o.overrides);
   Result<BenchReport> report = runBench(options);
   if (!report) return fail(report.error().message);
   std::size_t raster = 0;
@@ -65,6 +66,7 @@ void defineBenchOptions(CLI::App &cmd, BenchCliOptions &o) {
       ->check(CLI::IsMember({"all", "sweeps", "effects"}))
       ->capture_default_str();
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
   addDeviceOptions(cmd, o.device);
 }
 

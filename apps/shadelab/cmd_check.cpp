@@ -30,6 +30,7 @@ struct CheckCommandOptions {
   std::uint32_t naive = 0;
   std::string diffDir;
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
   bool json = false;
   DeviceOptions device;
 };
@@ -92,7 +93,8 @@ int runCheck(const CheckCommandOptions &o) {
   // Load every scene first, so that a typo in the last one costs no rendering.
   std::vector<Scene> scenes;
   for (const std::string &path : o.scenes) {
-    Result<Scene> scene = loadSceneOrModel(path, std::nullopt, loadOptions(o.assetRoot));
+    Result<Scene> scene =
+        loadSceneOrModel(path, std::nullopt, loadOptions(o.assetRoot, o.overrides));
     if (!scene) return fail(scene.error().message);
     scenes.push_back(std::move(*scene));
   }
@@ -130,6 +132,7 @@ void defineCheckOptions(CLI::App &cmd, CheckCommandOptions &o) {
                "print one JSON document instead of the lines (docs/robustness.md lists its "
                "fields)");
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
   addDeviceOptions(cmd, o.device);
 }
 

@@ -26,6 +26,7 @@ struct ReferenceOptions {
   unsigned threads = 0;
   bool linear = false;
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
 };
 
 // Largest samples per pixel accepted: 64 × 64.
@@ -41,7 +42,7 @@ int runReference(const ReferenceOptions &o) {
   const unsigned perAxis = samplesPerAxis(o.spp);
   if (perAxis == 0)
     return fail(fmt::format("--spp: {} is not a perfect square (1, 4, 9, 16, ...)", o.spp));
-  Result<Scene> loaded = loadSceneFile(o.scene, loadOptions(o.assetRoot));
+  Result<Scene> loaded = loadSceneFile(o.scene, loadOptions(o.assetRoot, o.overrides));
   if (!loaded) return fail(loaded.error().message);
   Scene &scene = *loaded;
   if (Result<void> ok = exactReferenceSupports(scene); !ok) return fail(ok.error().message);
@@ -76,6 +77,7 @@ void defineReferenceOptions(CLI::App &cmd, ReferenceOptions &o) {
       ->check(CLI::Range(1u, 1024u));
   addLinearFlag(cmd, o.linear);
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
 }
 
 } // namespace

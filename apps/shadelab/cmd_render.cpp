@@ -29,6 +29,7 @@ struct RenderOptions {
   bool explain = false;
   int camera = -1; // glTF: the file's camera N; −1 frames the model
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
   DeviceOptions device;
 };
 
@@ -91,7 +92,7 @@ Result<void> checkDeviceLimits(const GpuContext &c, const RenderOptions &o, cons
 int runRender(const RenderOptions &o) {
   Result<Scene> loaded = loadSceneOrModel(
       o.scene, o.camera >= 0 ? std::optional<std::uint32_t>(o.camera) : std::nullopt,
-      loadOptions(o.assetRoot));
+      loadOptions(o.assetRoot, o.overrides));
   if (!loaded) return fail(loaded.error().message);
   Scene &scene = *loaded;
   Result<std::optional<ShadingMethod>> shading = parseShadingOption(o.shading);
@@ -151,6 +152,7 @@ void defineRenderOptions(CLI::App &cmd, RenderOptions &o) {
                  "framing the model")
       ->check(CLI::Range(0, 1 << 20));
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
   addDeviceOptions(cmd, o.device);
 }
 

@@ -27,6 +27,7 @@ struct ViewCliOptions {
   std::string shaderSource;
   bool noHotReload = false;
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
   DeviceOptions device;
 };
 
@@ -55,7 +56,8 @@ Result<void> chooseShaderSource(const ViewCliOptions &o, ViewerOptions &v) {
 }
 
 int runView(const ViewCliOptions &o) {
-  Result<Scene> loaded = loadSceneOrModel(o.scene, std::nullopt, loadOptions(o.assetRoot));
+  Result<Scene> loaded =
+      loadSceneOrModel(o.scene, std::nullopt, loadOptions(o.assetRoot, o.overrides));
   if (!loaded) return fail(loaded.error().message);
   ViewerOptions v;
   v.scene = std::move(*loaded);
@@ -112,6 +114,7 @@ void defineViewOptions(CLI::App &cmd, ViewCliOptions &o) {
                "do not watch the shader sources (no recompile on edit)")
       ->excludes(shaderSource);
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
   addDeviceOptions(cmd, o.device);
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "io/scene_loader.h"
+#include "io/scene_overrides.h"
 
 namespace sl::app {
 
@@ -28,6 +29,14 @@ Result<std::optional<ShadingMethod>> parseShading(const std::string &name) {
   const std::optional<ShadingMethod> method = parseShadingMethod(name);
   if (!method) return Error{fmt::format("unknown method '{}' (flat, gouraud, phong)", name)};
   return method;
+}
+
+// CLI11 names the option already ("render: -D: TEXT: column 9: ..."): the message without its
+// "-D ".
+Result<void> checkOverride(const std::string &text) {
+  Result<SceneOverride> parsed = parseOverride(text);
+  if (parsed) return {};
+  return Error{parsed.error().message.substr(3)};
 }
 
 // A check that runs `parse` on the value while the line is parsed, so that a bad value is a usage
@@ -65,7 +74,20 @@ void addAssetRootOption(CLI::App &cmd, std::string &assetRoot) {
                  "model's own folder; docs/gltf.md)");
 }
 
-LoadOptions loadOptions(const std::string &assetRoot) { return LoadOptions{assetRoot}; }
+void addOverrideOption(CLI::App &cmd, std::vector<std::string> &overrides) {
+  cmd.add_option("-D", overrides,
+                 "change the scene file: PATH=VALUE, where PATH is field names joined by '.', "
+                 "array elements [n] and other keys [\"key\"] (lights[1].diffuse, "
+                 "materials[\"red.1\"].shininess) and VALUE is JSON ([1,0,0], 4, '\"flat\"'); "
+                 "may be given many times, applied in order; docs/scene-format.md \"Overrides\"")
+      ->type_name("PATH=VALUE")
+      ->allow_extra_args(false)
+      ->check(checkedBy(checkOverride));
+}
+
+LoadOptions loadOptions(const std::string &assetRoot, const std::vector<std::string> &overrides) {
+  return LoadOptions{assetRoot, overrides};
+}
 
 void addOutputOption(CLI::App &cmd, std::string &output, const std::string &help) {
   cmd.add_option("-o,--output", output, help)->required();

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -54,7 +55,12 @@ ContextOptions contextOptions(const DeviceOptions &options);
 // --asset-root DIR: where glTF models may read their files (load_options.h); every command that
 // loads scenes or models takes it, with the same words.
 void addAssetRootOption(CLI::App &cmd, std::string &assetRoot);
-LoadOptions loadOptions(const std::string &assetRoot);
+// -D PATH=VALUE, any number of times: changes to every scene file the command reads
+// (io/scene_overrides.h, docs/scene-format.md "Overrides"); each is checked while the line is
+// parsed, so that a bad one is a usage error.
+void addOverrideOption(CLI::App &cmd, std::vector<std::string> &overrides);
+LoadOptions loadOptions(const std::string &assetRoot,
+                        const std::vector<std::string> &overrides = {});
 
 // The required positional argument "scene" and the required -o,--output.
 void addSceneArgument(CLI::App &cmd, std::string &scene, const std::string &help);

@@ -235,7 +235,8 @@ Result<void> prepareOutputs(const Run &run, const JobRun &job) {
 Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   JobRun &job = run.jobs[slot];
   const BatchJob &spec = *job.job;
-  const LoadOptions load{run.options.assetRoot.empty() ? spec.assetRoot : run.options.assetRoot};
+  const LoadOptions load{run.options.assetRoot.empty() ? spec.assetRoot : run.options.assetRoot,
+                         run.options.overrides};
   // Another file's scene cannot share the upload: free it before this one loads (memory only).
   if (run.gpu.scene && run.gpu.scene->source != spec.scene) run.gpu.scene.reset();
   Result<JobScene> prepared = prepareJobScene(run.file, spec, load);

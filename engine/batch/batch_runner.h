@@ -33,9 +33,11 @@ struct BatchOptions {
   bool failFast = false;       // stop at the first failing job
   ContextOptions device;
   ProgressStyle progress = ProgressStyle::Auto;
-  bool handleSignals = true;       // SIGINT/SIGTERM stop the batch cleanly
-  Shard shard;                     // for the report only: the caller chose the items
-  std::filesystem::path assetRoot; // --asset-root: replaces every job's "asset_root"
+  bool handleSignals = true;          // SIGINT/SIGTERM stop the batch cleanly
+  Shard shard;                        // for the report only: the caller chose the items
+  std::filesystem::path assetRoot;    // --asset-root: replaces every job's "asset_root"
+  std::vector<std::string> overrides; // -D PATH=VALUE: applied to every job's scene after the
+                                      // job's own overrides (job_scene.h)
   int pngCompression = 1; // zlib level of PNG outputs (0–9; −1: OpenImageIO's default, 6):
                           // encoding, not rendering, limits a batch on a CPU device
 };

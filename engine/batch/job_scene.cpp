@@ -12,6 +12,7 @@
 #include "batch/job_messages.h"
 #include "io/gltf_scene.h"
 #include "io/scene_loader.h"
+#include "io/scene_overrides.h"
 
 namespace sl {
 
@@ -98,6 +99,26 @@ Result<std::vector<Camera>> pathCameras(const Json &base, const BatchJob &job,
   return cameras;
 }
 
+// The job's size and samples as scene fields, so that -D output.width and output.samples, applied
+// after them, win.
+void foldSizeAndSamples(Json &scene, const BatchJob &job) {
+  if (!job.size && !job.samples) return;
+  Json &output = scene["output"];
+  if (!output.is_object()) output = Json::object(); // the loader reported any other value
+  if (job.size) output["width"] = job.size->x, output["height"] = job.size->y;
+  if (job.samples) output["samples"] = *job.samples;
+}
+
+// The scene file's JSON with the job's overrides and then the command line's -D applied.
+Result<Json> sceneJsonFor(const JobFile &file, const BatchJob &job,
+                          std::span<const SceneOverride> defines) {
+  Result<Json> patched = overriddenSceneJson(job, file.path);
+  if (!patched || defines.empty()) return patched;
+  foldSizeAndSamples(*patched, job);
+  if (Result<void> ok = applyOverrides(*patched, defines, job.scene); !ok) return ok.error();
+  return patched;
+}
+
 } // namespace
 
 Camera turntableCamera(const Camera &base, const Turntable &t, std::uint32_t frame) {
@@ -136,9 +157,13 @@ Camera cameraPathCamera(const std::vector<Camera> &keys, std::uint32_t frames,
 
 Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job,
                                  const LoadOptions &load) {
+  Result<std::vector<SceneOverride>> defines = parseOverrides(load.overrides);
+  if (!defines) return defines.error();
+  LoadOptions plain = load; // -D applies after the job's overrides, below
+  plain.overrides.clear();
   // The scene's own problems first, reported as `shadelab render` would report them. A glTF
   // model becomes a scene with a framing camera and, without lights, the default rig.
-  Result<Scene> loaded = loadSceneOrModel(job.scene, std::nullopt, load);
+  Result<Scene> loaded = loadSceneOrModel(job.scene, std::nullopt, plain);
   if (!loaded) return loaded.error();
   JobScene js{std::move(*loaded), {}};
   const bool overrides =
@@ -149,27 +174,30 @@ Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job,
                                  "scene file; {} is a glTF model (place it in a scene with "
                                  "\"mesh\": {{\"type\": \"gltf\", \"path\": ...}})",
                                  job.scene.string()));
+  if (isGltfPath(job.scene) && !defines->empty()) return overridesNeedASceneFile(job.scene);
+  const bool reparse = overrides || !defines->empty();
   Json sceneJson;
-  if (overrides || !job.cameraPath.empty()) {
-    Result<Json> patched = overriddenSceneJson(job, file.path);
+  if (reparse || !job.cameraPath.empty()) {
+    Result<Json> patched = sceneJsonFor(file, job, *defines);
     if (!patched) return patched.error();
     sceneJson = std::move(*patched);
   }
-  if (overrides) {
+  if (reparse) {
     const FieldOrigin origins[] = {{"camera", job.fieldPath + ".camera"},
                                    {"lights", job.fieldPath + ".lights"},
                                    {"materials", job.fieldPath + ".materials"}};
-    Result<Scene> scene = parseSceneFragment(sceneJson.dump(), file.path, origins, load);
+    Result<Scene> scene =
+        parseSceneFragment(sceneJson.dump(), file.path, origins, plain, {*defines, job.scene});
     if (!scene) return scene.error();
     js.scene = std::move(*scene);
     js.scene.source = job.scene;
   }
   Scene &scene = js.scene;
-  if (job.size) {
+  if (job.size && defines->empty()) { // with -D, folded into the JSON above
     scene.output.width = job.size->x;
     scene.output.height = job.size->y;
   }
-  if (job.samples) scene.output.samples = *job.samples;
+  if (job.samples && defines->empty()) scene.output.samples = *job.samples;
   if (!job.cameraPath.empty()) {
     Result<std::vector<Camera>> cameras =
         pathCameras(sceneJson.value("camera", Json::object()), job, file.path);

@@ -22,11 +22,16 @@ struct JobScene {
 // the scene file's JSON before the scene loader reads it, so they follow the scene format exactly
 // and are checked like a scene file: "camera" fields replace the scene's; "lights" replace the
 // scene's list; "materials" name materials of the scene's "materials" section (or "default") and
-// their fields replace those of that material. Then the size and samples, then the animation.
+// their fields replace those of that material. Then the size and samples; then the command line's
+// -D overrides (`load.overrides`, io/scene_overrides.h), applied to the same JSON after all of the
+// job's (the job's size and samples are written into its "output" first), so the command line
+// wins. Then the animation, from the camera so made: a turntable rotates it, a camera path's keys
+// replace the fields they give.
 // Fails with a one-line message naming the file and field for: a scene that does not load; a glTF
-// scene (import is not available yet); an unknown material; an override or camera-path camera
-// the scene loader rejects. Whether the device supports the sample count is the caller's check.
-// `load` says where glTF models may read their files (the job's "asset_root" or --asset-root).
+// scene with overrides or -D; an unknown material; an override, -D or camera-path camera the
+// scene loader rejects (a -D's messages name it and the scene file, as `render`'s do). Whether
+// the device supports the sample count is the caller's check. `load` also says where glTF models
+// may read their files (the job's "asset_root" or --asset-root).
 Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job,
                                  const LoadOptions &load = {});
 

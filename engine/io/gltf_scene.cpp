@@ -7,6 +7,7 @@
 
 #include "core/log.h"
 #include "io/scene_loader.h"
+#include "io/scene_overrides.h"
 
 namespace sl {
 
@@ -113,7 +114,9 @@ bool isGltfPath(const std::filesystem::path &path) {
 
 Result<Scene> loadSceneOrModel(const std::filesystem::path &path,
                                std::optional<std::uint32_t> camera, const LoadOptions &options) {
-  if (isGltfPath(path)) return sceneFromGltf(path, camera, options);
+  if (isGltfPath(path))
+    return options.overrides.empty() ? sceneFromGltf(path, camera, options)
+                                     : Result<Scene>(overridesNeedASceneFile(path));
   if (camera)
     return Error{fmt::format("{}: --camera picks a glTF file's camera; a scene file has one",
                              path.string())};

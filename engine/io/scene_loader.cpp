@@ -14,6 +14,7 @@
 #include "io/scene_lights.h"
 #include "io/scene_materials.h"
 #include "io/scene_objects.h"
+#include "io/scene_overrides.h"
 #include "io/scene_values.h"
 
 namespace sl {
@@ -85,7 +86,8 @@ Output readOutput(const JsonNode &n) {
   return output;
 }
 
-Scene readScene(const JsonNode &root, const std::filesystem::path &dir, const LoadOptions &options) {
+Scene readScene(const JsonNode &root, const std::filesystem::path &dir,
+                const LoadOptions &options) {
   if (!root->is_object()) failAt("", "a scene must be a JSON object, got " + describeJson(*root));
   checkFields(root, kSceneFields);
   Scene scene;
@@ -104,13 +106,34 @@ Scene readScene(const JsonNode &root, const std::filesystem::path &dir, const Lo
   return scene;
 }
 
+// The document with the -D overrides applied, read; a problem the loader finds is worded so
+// that the user sees it came from an override (blameOverrides).
+Scene readOverridden(const JsonNode &root, std::span<const SceneOverride> overrides,
+                     const std::filesystem::path &source, const LoadOptions &options) {
+  nlohmann::ordered_json changed = *root;
+  if (Result<void> ok = applyOverrides(changed, overrides, source); !ok) throw ok.error();
+  try {
+    return readScene(JsonNode{&changed, "", root.style}, source.parent_path(), options);
+  } catch (const JsonError &e) {
+    throw blameOverrides(fileError(source, e.path, e.problem), overrides, source);
+  } catch (const Error &e) {
+    throw blameOverrides(e, overrides, source);
+  }
+}
+
 } // namespace
 
 Result<Scene> parseScene(std::string_view text, const std::filesystem::path &source,
                          const LoadOptions &options) {
+  Result<std::vector<SceneOverride>> overrides = parseOverrides(options.overrides);
+  if (!overrides) return overrides.error();
   Scene scene;
-  Result<void> read = readJsonText(
-      text, source, [&](const JsonNode &root) { scene = readScene(root, source.parent_path(), options); });
+  Result<void> read = readJsonText(text, source, [&](const JsonNode &root) {
+    // A document that is not an object gets the loader's own message.
+    scene = overrides->empty() || !root->is_object()
+                ? readScene(root, source.parent_path(), options)
+                : readOverridden(root, *overrides, source, options);
+  });
   if (!read) return read.error();
   scene.source = source;
   return scene;

@@ -65,6 +65,12 @@ shadelab_test(test_batch LIBS shadelab_batch shadelab_image nlohmann_json::nlohm
 target_compile_definitions(test_batch PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_batch shadelab)
 
+# -D PATH=VALUE on every command that reads scenes, and after a batch job's own overrides.
+shadelab_test(test_overrides_cli LIBS shadelab_batch shadelab_image
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_overrides_cli.cpp)
+target_compile_definitions(test_overrides_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_overrides_cli shadelab shadelab_shaders)
+
 # The viewer (shadelab view): camera maths and scripts on the CPU, then the window under X11
 # (the test starts Xvfb itself when DISPLAY is unset).
 shadelab_test(test_view LIBS shadelab_view shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_view.cpp)

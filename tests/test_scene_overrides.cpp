@@ -266,6 +266,15 @@ TEST(SceneOverrides, AGltfModelIsNotAScene) {
   EXPECT_EQ(errorOf(r), "models/m.glb: -D applies to scene files, and this is a glTF model "
                         "(place it in a scene with \"mesh\": {\"type\": \"gltf\", \"path\": ...} "
                         "to override its scene)");
+  // A scene file that places a model takes them.
+  const std::filesystem::path box = std::filesystem::path(SHADELAB_TEST_DATA_DIR) /
+                                    "gltf/assimp/BoxTextured-glTF-Binary/BoxTextured.glb";
+  const std::string placing =
+      R"({"objects": [{"mesh": {"type": "gltf", "path": )" + Json(box.string()).dump() + "}}]}";
+  Result<Scene> placed = loadWith(placing, {"camera.fov_y=30"});
+  ASSERT_TRUE(placed) << placed.error().message;
+  EXPECT_EQ(placed->camera.fovYDegrees, 30.0f);
+  EXPECT_FALSE(placed->objects.empty());
 }
 
 } // namespace

@@ -75,11 +75,13 @@ void addAssetRootOption(CLI::App &cmd, std::string &assetRoot) {
 }
 
 void addOverrideOption(CLI::App &cmd, std::vector<std::string> &overrides) {
-  cmd.add_option("-D", overrides,
-                 "change the scene file: PATH=VALUE, where PATH is field names joined by '.', "
-                 "array elements [n] and other keys [\"key\"] (lights[1].diffuse, "
-                 "materials[\"red.1\"].shininess) and VALUE is JSON ([1,0,0], 4, '\"flat\"'); "
-                 "may be given many times, applied in order; docs/scene-format.md \"Overrides\"")
+  cmd.add_option(
+         "-D", overrides,
+         "change the scene file: PATH=VALUE, where PATH is field names joined by '.', "
+         "array elements [n] and other keys [\"key\"] (lights[1].diffuse, "
+         "materials[\"red.1\"].shininess) and VALUE is JSON ([1,0,0], 4, '\"flat\"'); "
+         "may be given many times, applied in order (batch: after each job's own overrides); "
+         "docs/scene-format.md \"Overrides\"")
       ->type_name("PATH=VALUE")
       ->allow_extra_args(false)
       ->check(checkedBy(checkOverride));

@@ -146,6 +146,21 @@ TEST_F(Overrides, AGltfModelWithDIsRefused) {
   EXPECT_FALSE(fs::exists(dir / "g.png"));
 }
 
+// What is checked after loading (the device's sample counts) names the -D that set the value, as
+// the loader's messages do; in a batch, before the job's "samples", which the -D replaced.
+TEST_F(Overrides, ADeviceLimitOnAValueThatDSetNamesTheD) {
+  write("jobs.json", R"({"jobs": [{"scene": "s.json", "output": "b.exr", "samples": 1}]})");
+  const test::CommandResult r = test::runShadelab("render " + path("s.json") + " -o " +
+                                                  path("r.exr") + " -D output.samples=64");
+  if (r.status == 0) GTEST_SKIP() << "the device renders 64 samples per pixel";
+  const std::string named = "-D output.samples: " + path("s.json") + ": output.samples: 64 samples";
+  EXPECT_EQ(r.output.rfind("shadelab: error: " + named, 0), 0) << r.output;
+  const test::CommandResult b =
+      test::runShadelab("batch " + path("jobs.json") + " --progress none -D output.samples=64");
+  EXPECT_EQ(b.status, 1) << b.output;
+  EXPECT_NE(b.output.find("\"error\": \"" + named), std::string::npos) << b.output;
+}
+
 // The job's own overrides first (camera, materials, size), then the command line's -D: where
 // both set a value, the command line wins; what only the job sets stays.
 TEST_F(Overrides, InABatchTheCommandLineWinsOverTheJob) {

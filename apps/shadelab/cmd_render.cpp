@@ -10,6 +10,7 @@
 #include "core/stats.h"
 #include "image/image_io.h"
 #include "io/gltf_scene.h"
+#include "io/scene_overrides.h"
 #include "render/features.h"
 #include "render/gpu_session.h"
 #include "render/render_frame.h"
@@ -83,9 +84,13 @@ Result<void> checkDeviceLimits(const GpuContext &c, const RenderOptions &o, cons
   if (scene.output.width > maxDim || scene.output.height > maxDim)
     return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
                              scene.output.width, scene.output.height, maxDim)};
-  if (Result<void> ok = checkSampleCount(c, scene.output.samples); !ok)
-    return Error{fmt::format("{}: {}", o.samples > 0 ? "--samples" : o.scene + ": output.samples",
-                             ok.error().message)};
+  if (Result<void> ok = checkSampleCount(c, scene.output.samples); !ok) {
+    const std::string define = overrideSetting(o.overrides, "output.samples");
+    const std::string origin = o.samples > 0    ? std::string("--samples")
+                               : define.empty() ? o.scene + ": output.samples"
+                                                : define + ": " + o.scene + ": output.samples";
+    return Error{fmt::format("{}: {}", origin, ok.error().message)};
+  }
   return {};
 }
 

@@ -18,6 +18,7 @@
 #include "batch/job_messages.h"
 #include "batch/job_scene.h"
 #include "batch/worker_pool.h"
+#include "io/scene_overrides.h"
 #include "image/image_io.h"
 #include "image/png_decoder.h"
 #include "render/gpu_session.h"
@@ -256,9 +257,14 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
     return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}",
                              spec.scene.string(), extent.width, extent.height, maxDim)};
   const std::uint32_t samples = js.scene.output.samples;
-  if (Result<void> ok = checkSampleCount(gpu.context, samples); !ok)
-    return spec.samples ? fileError(run.file.path, spec.fieldPath + ".samples", ok.error().message)
-                        : fileError(spec.scene, "output.samples", ok.error().message);
+  if (Result<void> ok = checkSampleCount(gpu.context, samples); !ok) {
+    // A -D that set it wins over the job's samples (job_scene.h), so it is named first.
+    const std::string define = overrideSetting(run.options.overrides, "output.samples");
+    if (spec.samples && define.empty())
+      return fileError(run.file.path, spec.fieldPath + ".samples", ok.error().message);
+    return Error{(define.empty() ? "" : define + ": ") +
+                 fileError(spec.scene, "output.samples", ok.error().message).message};
+  }
 
   Scene &scene = useJobScene(run.gpu, std::move(js.scene)); // once for all its frames
   for (std::size_t i : job.todo) {

@@ -256,6 +256,13 @@ const SceneOverride *overrideBehind(std::span<const SceneOverride> overrides,
   return nullptr;
 }
 
+std::string overrideSetting(std::span<const std::string> texts, std::string_view field) {
+  Result<std::vector<SceneOverride>> overrides = parseOverrides(texts);
+  if (!overrides) return {};
+  const SceneOverride *o = overrideBehind(*overrides, field);
+  return o ? escaped("-D " + o->pathText) : std::string();
+}
+
 Error blameOverrides(const Error &error, std::span<const SceneOverride> overrides,
                      const std::filesystem::path &source) {
   if (overrides.empty()) return error;

@@ -60,6 +60,11 @@ Result<void> applyOverrides(nlohmann::ordered_json &scene, std::span<const Scene
 const SceneOverride *overrideBehind(std::span<const SceneOverride> overrides,
                                     std::string_view pathAndProblem);
 
+// The override among `texts` that set `field` of the scene ("output.samples"), as messages name
+// it: "-D output.samples"; "" when none did. For checks made after loading (the device's sample
+// count), so that they name the -D as the loader's messages do.
+std::string overrideSetting(std::span<const std::string> texts, std::string_view field);
+
 // A loader error about the document of `source` with `overrides` applied, prefixed so that the
 // user sees where it came from: "-D PATH: " for the override it is about (overrideBehind), else
 // "with -D A, -D B: ".

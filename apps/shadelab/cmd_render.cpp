@@ -10,6 +10,7 @@
 #include "core/stats.h"
 #include "image/image_io.h"
 #include "io/gltf_scene.h"
+#include "io/scene_overrides.h"
 #include "render/features.h"
 #include "render/gpu_session.h"
 #include "render/render_frame.h"
@@ -29,6 +30,7 @@ struct RenderOptions {
   bool explain = false;
   int camera = -1; // glTF: the file's camera N; −1 frames the model
   std::string assetRoot;
+  std::vector<std::string> overrides; // -D
   DeviceOptions device;
 };
 
@@ -82,16 +84,20 @@ Result<void> checkDeviceLimits(const GpuContext &c, const RenderOptions &o, cons
   if (scene.output.width > maxDim || scene.output.height > maxDim)
     return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
                              scene.output.width, scene.output.height, maxDim)};
-  if (Result<void> ok = checkSampleCount(c, scene.output.samples); !ok)
-    return Error{fmt::format("{}: {}", o.samples > 0 ? "--samples" : o.scene + ": output.samples",
-                             ok.error().message)};
+  if (Result<void> ok = checkSampleCount(c, scene.output.samples); !ok) {
+    const std::string define = overrideSetting(o.overrides, "output.samples");
+    const std::string origin = o.samples > 0    ? std::string("--samples")
+                               : define.empty() ? o.scene + ": output.samples"
+                                                : define + ": " + o.scene + ": output.samples";
+    return Error{fmt::format("{}: {}", origin, ok.error().message)};
+  }
   return {};
 }
 
 int runRender(const RenderOptions &o) {
   Result<Scene> loaded = loadSceneOrModel(
       o.scene, o.camera >= 0 ? std::optional<std::uint32_t>(o.camera) : std::nullopt,
-      loadOptions(o.assetRoot));
+      loadOptions(o.assetRoot, o.overrides));
   if (!loaded) return fail(loaded.error().message);
   Scene &scene = *loaded;
   Result<std::optional<ShadingMethod>> shading = parseShadingOption(o.shading);
@@ -151,6 +157,7 @@ void defineRenderOptions(CLI::App &cmd, RenderOptions &o) {
                  "framing the model")
       ->check(CLI::Range(0, 1 << 20));
   addAssetRootOption(cmd, o.assetRoot);
+  addOverrideOption(cmd, o.overrides);
   addDeviceOptions(cmd, o.device);
 }
 

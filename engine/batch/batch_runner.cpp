@@ -18,6 +18,7 @@
 #include "batch/job_messages.h"
 #include "batch/job_scene.h"
 #include "batch/worker_pool.h"
+#include "io/scene_overrides.h"
 #include "image/image_io.h"
 #include "image/png_decoder.h"
 #include "render/gpu_session.h"
@@ -235,7 +236,8 @@ Result<void> prepareOutputs(const Run &run, const JobRun &job) {
 Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   JobRun &job = run.jobs[slot];
   const BatchJob &spec = *job.job;
-  const LoadOptions load{run.options.assetRoot.empty() ? spec.assetRoot : run.options.assetRoot};
+  const LoadOptions load{run.options.assetRoot.empty() ? spec.assetRoot : run.options.assetRoot,
+                         run.options.overrides};
   // Another file's scene cannot share the upload: free it before this one loads (memory only).
   if (run.gpu.scene && run.gpu.scene->source != spec.scene) run.gpu.scene.reset();
   Result<JobScene> prepared = prepareJobScene(run.file, spec, load);
@@ -255,9 +257,14 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
     return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}",
                              spec.scene.string(), extent.width, extent.height, maxDim)};
   const std::uint32_t samples = js.scene.output.samples;
-  if (Result<void> ok = checkSampleCount(gpu.context, samples); !ok)
-    return spec.samples ? fileError(run.file.path, spec.fieldPath + ".samples", ok.error().message)
-                        : fileError(spec.scene, "output.samples", ok.error().message);
+  if (Result<void> ok = checkSampleCount(gpu.context, samples); !ok) {
+    // A -D that set it wins over the job's samples (job_scene.h), so it is named first.
+    const std::string define = overrideSetting(run.options.overrides, "output.samples");
+    if (spec.samples && define.empty())
+      return fileError(run.file.path, spec.fieldPath + ".samples", ok.error().message);
+    return Error{(define.empty() ? "" : define + ": ") +
+                 fileError(spec.scene, "output.samples", ok.error().message).message};
+  }
 
   Scene &scene = useJobScene(run.gpu, std::move(js.scene)); // once for all its frames
   for (std::size_t i : job.todo) {

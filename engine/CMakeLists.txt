@@ -61,7 +61,7 @@ shadelab_layer(texture
   LAYERS scene image PRIVATE_LIBS PkgConfig::OIIO)
 
 # The lighting header seen from C++, the frame packing and the shadow-map views.
-shadelab_layer(shading SOURCES pack.cpp shadow_views.cpp LAYERS texture)
+shadelab_layer(shading SOURCES display.cpp pack.cpp shadow_views.cpp LAYERS texture)
 
 # Readers and writers of files: scene files, glTF models (tinygltf, whose own image decoder is
 # replaced by ours so that every image goes through one path), the scene writer.

@@ -5,4 +5,4 @@
 
 layout(location = 0) out vec4 outColor;
 
-void main() { outColor = vec4(vec3(push.material.diffuse), 1.0); }
+void main() { outColor = displayed(vec4(vec3(push.material.diffuse), 1.0)); }

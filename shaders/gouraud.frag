@@ -18,9 +18,10 @@ layout(location = 0) out vec4 outColor;
 // (clampInterpolatedColor, guards.h).
 void main() {
   if (textureMode == kTextureNone) {
-    outColor = vec4(clampInterpolatedColor(vColor), 1.0);
+    outColor = displayed(vec4(clampInterpolatedColor(vColor), 1.0));
   } else {
     vec3 texel = fragmentTexel(vUv, vProxy, vUvRow0, vUvRow1);
-    outColor = vec4(clampInterpolatedColor(vColor) * texel + clampInterpolatedColor(vAdded), 1.0);
+    outColor = displayed(
+        vec4(clampInterpolatedColor(vColor) * texel + clampInterpolatedColor(vAdded), 1.0));
   }
 }

@@ -20,5 +20,5 @@ void main() {
   GpuMaterial m = push.material;
   if (textureMode != kTextureNone)
     m = texturedMaterial(m, fragmentTexel(vUv, vProxy, vUvRow0, vUvRow1));
-  outColor = vec4(shadeSurface(m, vPosition, n, eye), 1.0);
+  outColor = displayed(vec4(shadeSurface(m, vPosition, n, eye), 1.0));
 }

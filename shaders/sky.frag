@@ -11,5 +11,5 @@ void main() {
   vec4 nearH = frame.invViewProj * vec4(vNdc, 0.0, 1.0);
   vec4 farH = frame.invViewProj * vec4(vNdc, 1.0, 1.0);
   vec3 dir = safeNormalize(vec3(farH) / farH.w - vec3(nearH) / nearH.w, vec3(0.0, 0.0, -1.0));
-  outColor = vec4(environmentRadiance(dir), 0.0);
+  outColor = displayed(vec4(environmentRadiance(dir), 0.0));
 }

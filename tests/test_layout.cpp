@@ -84,8 +84,8 @@ const std::vector<SharedStruct> &sharedStructs() {
        sizeof(GpuFrame),
        {SL_MEMBER(GpuFrame, viewProj), SL_MEMBER(GpuFrame, eye), SL_MEMBER(GpuFrame, ambientSum),
         SL_MEMBER(GpuFrame, lightCounts), SL_MEMBER(GpuFrame, environment),
-        SL_MEMBER(GpuFrame, invViewProj), SL_MEMBER(GpuFrame, reserved),
-        SL_MEMBER(GpuFrame, lights)}},
+        SL_MEMBER(GpuFrame, invViewProj), SL_MEMBER(GpuFrame, exposure),
+        SL_MEMBER(GpuFrame, reserved), SL_MEMBER(GpuFrame, lights)}},
   };
   return structs;
 }

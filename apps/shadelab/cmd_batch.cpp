@@ -29,6 +29,7 @@ struct BatchCommandOptions {
   std::string summary;
   std::string progress = "auto";
   std::string assetRoot;
+  DisplayOptions display;
   DeviceOptions device;
 };
 
@@ -70,6 +71,8 @@ int runBatchCommand(const BatchCommandOptions &o) {
                              .progress = progressStyle(o.progress),
                              .shard = shard,
                              .assetRoot = o.assetRoot,
+                             .exposure = exposureOption(o.display),
+                             .tonemap = tonemapOption(o.display),
                              .pngCompression = o.pngCompression};
   const BatchReport report = runBatch(*file, slice, options);
   const std::string summary = batchSummaryJson(*file, report);
@@ -112,6 +115,7 @@ void defineBatchOptions(CLI::App &cmd, BatchCommandOptions &o) {
                  "auto (a bar on a terminal, else log lines), bar, log or none")
       ->check(CLI::IsMember({"auto", "bar", "log", "none"}));
   addAssetRootOption(cmd, o.assetRoot);
+  addDisplayOptions(cmd, o.display);
   addDeviceOptions(cmd, o.device);
 }
 

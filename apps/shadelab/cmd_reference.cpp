@@ -12,6 +12,7 @@
 #include "apps/shadelab/commands.h"
 #include "image/image_io.h"
 #include "reference/exact_reference.h"
+#include "shading/display.h"
 #include "io/scene_loader.h"
 
 namespace sl::app {
@@ -26,6 +27,7 @@ struct ReferenceOptions {
   unsigned threads = 0;
   bool linear = false;
   std::string assetRoot;
+  DisplayOptions display;
 };
 
 // Largest samples per pixel accepted: 64 × 64.
@@ -46,14 +48,17 @@ int runReference(const ReferenceOptions &o) {
   Scene &scene = *loaded;
   if (Result<void> ok = exactReferenceSupports(scene); !ok) return fail(ok.error().message);
   if (Result<void> ok = applySize(o.size, scene.output); !ok) return fail(ok.error().message);
+  applyDisplayOptions(o.display, scene.output);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
   const unsigned threads =
       o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  const ExactReferenceResult result =
+  ExactReferenceResult result =
       renderExactReference(scene, {.samplesPerAxis = perAxis, .threads = threads});
   std::printf("reference: %ux%u, %u spp, %.3f s (%u threads)\n", result.image.width,
               result.image.height, o.spp, result.seconds, threads);
+  // 8-bit outputs get the display transform on the CPU, with the shaders' own code (display.h).
+  if (!isFloatImageFormat(o.output)) applyDisplayTransform(scene.output, result.image);
   if (Result<void> written = writeImage(o.output, result.image, o.linear); !written)
     return fail(written.error().message);
   return 0;
@@ -65,7 +70,7 @@ void defineReferenceOptions(CLI::App &cmd, ReferenceOptions &o) {
                   "output image; the extension picks the format: linear float, unclamped, in .exr "
                   "(RGBA as computed, alpha = coverage), .pfm (RGB as computed) and .hdr (RGB "
                   "within 2^-7 of the pixel's largest channel: RGBE); others (.png, .jpg, ...) "
-                  "are 8-bit sRGB");
+                  "are 8-bit sRGB, after output.exposure and output.tonemap");
   cmd.add_option("--spp", o.spp,
                  "samples per pixel in total, a perfect square (1, 4, 9, 16, ...): N samples on "
                  "a sqrt(N) x sqrt(N) grid of sub-pixel centres, averaged (default 1: the pixel "
@@ -75,6 +80,7 @@ void defineReferenceOptions(CLI::App &cmd, ReferenceOptions &o) {
   cmd.add_option("--threads", o.threads, "worker threads (default: all hardware threads)")
       ->check(CLI::Range(1u, 1024u));
   addLinearFlag(cmd, o.linear);
+  addDisplayOptions(cmd, o.display);
   addAssetRootOption(cmd, o.assetRoot);
 }
 

@@ -29,6 +29,7 @@ struct RenderOptions {
   bool explain = false;
   int camera = -1; // glTF: the file's camera N; −1 frames the model
   std::string assetRoot;
+  DisplayOptions display;
   DeviceOptions device;
 };
 
@@ -98,6 +99,7 @@ int runRender(const RenderOptions &o) {
   if (!shading) return fail(shading.error().message);
   if (Result<void> ok = applySize(o.size, scene.output); !ok) return fail(ok.error().message);
   if (o.samples > 0) scene.output.samples = std::uint32_t(o.samples);
+  applyDisplayOptions(o.display, scene.output);
   if (Result<void> ok = checkOutputPath(o.output); !ok) return fail(ok.error().message);
 
   GpuSession s;
@@ -132,10 +134,11 @@ void defineRenderOptions(CLI::App &cmd, RenderOptions &o) {
                   "output image; the extension picks the format: linear float, unclamped, in .exr "
                   "(RGBA as computed, alpha = coverage), .pfm (RGB as computed) and .hdr (RGB "
                   "within 2^-7 of the pixel's largest channel: RGBE); others (.png, .jpg, .tif, "
-                  "...) are 8-bit sRGB");
+                  "...) are 8-bit sRGB, after output.exposure and output.tonemap");
   addShadingOption(cmd, o.shading, "override every object's method: flat, gouraud or phong");
   addOutputSizeOption(cmd, o.size);
   addLinearFlag(cmd, o.linear);
+  addDisplayOptions(cmd, o.display);
   cmd.add_option("--frames", o.frames,
                  "render N more frames after the first and print GPU (timestamp) and CPU times "
                  "per frame, and shader invocation counts")

@@ -27,6 +27,7 @@ struct ViewCliOptions {
   std::string shaderSource;
   bool noHotReload = false;
   std::string assetRoot;
+  DisplayOptions display;
   DeviceOptions device;
 };
 
@@ -64,6 +65,7 @@ int runView(const ViewCliOptions &o) {
   v.shading = *shading;
   if (Result<void> ok = applySize(o.size, v.scene.output); !ok) return fail(ok.error().message);
   if (o.samples > 0) v.scene.output.samples = std::uint32_t(o.samples);
+  applyDisplayOptions(o.display, v.scene.output);
   if (!o.script.empty()) {
     Result<std::vector<ScriptEvent>> script = loadInputScript(o.script);
     if (!script) return fail(script.error().message);
@@ -95,6 +97,7 @@ void defineViewOptions(CLI::App &cmd, ViewCliOptions &o) {
   cmd.add_option("--size", o.size, "initial window size, WIDTHxHEIGHT (default: the scene's)")
       ->check(sizeValidator());
   addSamplesOption(cmd, o.samples, "MSAA samples per pixel (overrides output.samples)");
+  addDisplayOptions(cmd, o.display);
   cmd.add_flag("--no-vsync", o.noVsync, "present without waiting for vertical blank");
   cmd.add_flag("--no-ui", o.noUi, "start with the ImGui panel hidden (H toggles it)");
   cmd.add_option("--frames", o.frames,

@@ -3,9 +3,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "core/text.h"
 #include "io/scene_loader.h"
 
 namespace sl::app {
@@ -28,6 +31,24 @@ Result<std::optional<ShadingMethod>> parseShading(const std::string &name) {
   const std::optional<ShadingMethod> method = parseShadingMethod(name);
   if (!method) return Error{fmt::format("unknown method '{}' (flat, gouraud, phong)", name)};
   return method;
+}
+
+// STOPS: a finite number in [-kMaxExposureStops, kMaxExposureStops].
+Result<float> parseExposure(const std::string &text) {
+  char *end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(std::abs(v) <= kMaxExposureStops))
+    return Error{fmt::format("expected a number of stops in [{}, {}], got '{}'", -kMaxExposureStops,
+                             kMaxExposureStops, text)};
+  return float(v);
+}
+
+Result<Tonemap> parseTonemapOption(const std::string &name) {
+  if (const std::optional<Tonemap> t = parseTonemap(name)) return *t;
+  std::vector<std::string_view> names;
+  for (Tonemap t : kAllTonemaps) names.push_back(toString(t));
+  return Error{fmt::format("unknown tonemap '{}'{} (none, reinhard, aces, neutral)", name,
+                           spellingHint(name, names))};
 }
 
 // A check that runs `parse` on the value while the line is parsed, so that a bad value is a usage
@@ -86,6 +107,32 @@ void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &he
 
 void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help) {
   cmd.add_option("--samples", samples, help)->check(CLI::Range(1, 64));
+}
+
+void addDisplayOptions(CLI::App &cmd, DisplayOptions &o) {
+  cmd.add_option("--exposure", o.exposure,
+                 "8-bit outputs and the window: scale linear values by 2^STOPS before the tonemap "
+                 "(overrides output.exposure; float outputs keep linear values)")
+      ->check(checkedBy(parseExposure));
+  cmd.add_option("--tonemap", o.tonemap,
+                 "8-bit outputs and the window: none (clamp, the default), reinhard, aces or "
+                 "neutral (Khronos PBR Neutral); overrides output.tonemap (docs/display.md)")
+      ->check(checkedBy(parseTonemapOption));
+}
+
+std::optional<float> exposureOption(const DisplayOptions &o) {
+  if (o.exposure.empty()) return std::nullopt;
+  return *parseExposure(o.exposure); // checked while the line was parsed
+}
+
+std::optional<Tonemap> tonemapOption(const DisplayOptions &o) {
+  if (o.tonemap.empty()) return std::nullopt;
+  return *parseTonemapOption(o.tonemap);
+}
+
+void applyDisplayOptions(const DisplayOptions &o, Output &output) {
+  if (const std::optional<float> e = exposureOption(o)) output.exposure = *e;
+  if (const std::optional<Tonemap> t = tonemapOption(o)) output.tonemap = *t;
 }
 
 CLI::Validator finiteNumber(bool allowZero) {

@@ -66,6 +66,17 @@ void addLinearFlag(CLI::App &cmd, bool &linear);
 void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &help);
 void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help);
 
+// --exposure STOPS and --tonemap NAME (docs/display.md): override output.exposure and
+// output.tonemap, for the 8-bit outputs and the window; both checked while the line is parsed.
+struct DisplayOptions {
+  std::string exposure; // empty: the scene's
+  std::string tonemap;  // empty: the scene's
+};
+void addDisplayOptions(CLI::App &cmd, DisplayOptions &options);
+void applyDisplayOptions(const DisplayOptions &options, Output &output);
+std::optional<float> exposureOption(const DisplayOptions &options);  // nullopt: not given
+std::optional<Tonemap> tonemapOption(const DisplayOptions &options); // nullopt: not given
+
 // A finite number >= 0 (allowZero) or > 0, for ->check(): CLI11's NonNegativeNumber and
 // PositiveNumber print their range as a 300-digit number and let "nan" through.
 CLI::Validator finiteNumber(bool allowZero);

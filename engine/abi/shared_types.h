@@ -58,6 +58,7 @@ static_assert(offsetof(GpuShadowView, params) == 96);
 static_assert(offsetof(GpuFrame, lightCounts) == 96);
 static_assert(offsetof(GpuFrame, environment) == 112);
 static_assert(offsetof(GpuFrame, invViewProj) == 160);
+static_assert(offsetof(GpuFrame, exposure) == 224);
 static_assert(offsetof(GpuFrame, lights) == 256);
 static_assert(sizeof(GpuFrame) == 256 + 96 * kMaxLights);
 static_assert(sizeof(GpuFrame) <= 65536, "must fit lavapipe's maxUniformBufferRange");

@@ -241,6 +241,8 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   Result<JobScene> prepared = prepareJobScene(run.file, spec, load);
   if (!prepared) return prepared.error();
   JobScene &js = *prepared;
+  if (run.options.exposure) js.scene.output.exposure = *run.options.exposure;
+  if (run.options.tonemap) js.scene.output.tonemap = *run.options.tonemap;
   if (Result<void> ok = prepareOutputs(run, job); !ok) return ok;
   GpuSession &gpu = run.gpu.session;
   if (!sessionStarted(gpu))

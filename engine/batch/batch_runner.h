@@ -36,6 +36,8 @@ struct BatchOptions {
   bool handleSignals = true;       // SIGINT/SIGTERM stop the batch cleanly
   Shard shard;                     // for the report only: the caller chose the items
   std::filesystem::path assetRoot; // --asset-root: replaces every job's "asset_root"
+  std::optional<float> exposure;   // --exposure: replaces every job's and scene's (stops)
+  std::optional<Tonemap> tonemap;  // --tonemap: likewise
   int pngCompression = 1; // zlib level of PNG outputs (0–9; −1: OpenImageIO's default, 6):
                           // encoding, not rendering, limits a batch on a CPU device
 };

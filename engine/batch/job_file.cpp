@@ -15,6 +15,7 @@
 #include "core/text.h"
 #include "io/json_reader.h"
 #include "io/scene_loader.h"
+#include "io/scene_values.h"
 
 namespace sl {
 
@@ -39,7 +40,7 @@ double readNumber32(const JsonNode &n) {
   return v;
 }
 
-glm::vec3 readVec3(const JsonNode &n) {
+glm::vec3 readJobVec3(const JsonNode &n) {
   const auto a = readArray<3>(n, "numbers", readNumber32);
   return {float(a[0]), float(a[1]), float(a[2])};
 }
@@ -114,8 +115,9 @@ OutputPattern parsePattern(const JsonNode &n) {
 
 constexpr std::string_view kFileFields[] = {"comment", "jobs"};
 constexpr std::string_view kJobFields[] = {
-    "name",   "comment", "scene",     "output",    "shading",     "size",   "samples",   "linear",
-    "camera", "lights",  "materials", "turntable", "camera_path", "frames", "asset_root"};
+    "name",      "comment",   "scene",       "output",  "shading",   "size",
+    "samples",   "linear",    "exposure",    "tonemap", "camera",    "lights",
+    "materials", "turntable", "camera_path", "frames",  "asset_root"};
 constexpr std::string_view kTurntableFields[] = {"frames", "axis", "degrees"};
 
 std::vector<JobShading> readShadings(const JsonNode &n) {
@@ -157,7 +159,7 @@ Turntable readTurntable(const JsonNode &n) {
   if (!frames) failAt(frames, "missing; a turntable needs a frame count");
   t.frames = readIntegerIn(frames, 1, kMaxBatchFrames);
   if (const JsonNode f = member(n, "axis")) {
-    const glm::dvec3 axis(readVec3(f));
+    const glm::dvec3 axis(readJobVec3(f));
     if (!(glm::length(axis) > 0.0)) failAt(f, "must not be zero-length");
     t.axis = glm::vec3(axis / glm::length(axis));
   }
@@ -244,6 +246,8 @@ BatchJob readJob(const JsonNode &n, std::uint32_t index, const JobFile &file,
       failAt(f, fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", *job.samples));
   }
   if (const JsonNode f = member(n, "linear")) job.linear = readBool(f);
+  if (const JsonNode f = member(n, "exposure")) job.exposure = readExposure(f);
+  if (const JsonNode f = member(n, "tonemap")) job.tonemap = readTonemap(f);
   if (const JsonNode f = member(n, "camera")) job.cameraOverride = readCameraFields(f);
   if (const JsonNode f = member(n, "materials")) job.materialsOverride = readMaterialOverrides(f);
   if (const JsonNode f = member(n, "lights")) {

@@ -71,6 +71,8 @@ struct BatchJob {
   std::optional<glm::uvec2> size;       // overrides the scene's output size
   std::optional<std::uint32_t> samples; // MSAA samples; overrides the scene's output.samples
   bool linear = false;                  // 8-bit outputs hold clamped linear values, not sRGB
+  std::optional<float> exposure;        // overrides the scene's output.exposure (stops)
+  std::optional<Tonemap> tonemap;       // overrides the scene's output.tonemap
   std::optional<Turntable> turntable;
   std::vector<CameraKey> cameraPath; // empty: no camera path
   std::uint32_t frames = 1;          // frames of the animation; 1 for a still

@@ -170,6 +170,8 @@ Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job,
     scene.output.height = job.size->y;
   }
   if (job.samples) scene.output.samples = *job.samples;
+  if (job.exposure) scene.output.exposure = *job.exposure;
+  if (job.tonemap) scene.output.tonemap = *job.tonemap;
   if (!job.cameraPath.empty()) {
     Result<std::vector<Camera>> cameras =
         pathCameras(sceneJson.value("camera", Json::object()), job, file.path);

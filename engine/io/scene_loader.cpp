@@ -24,8 +24,8 @@ constexpr std::string_view kSceneFields[] = {"comment",   "camera",  "output",  
                                              "materials", "objects", "environment"};
 constexpr std::string_view kCameraFields[] = {"position", "target", "up",           "fov_y",
                                               "near",     "far",    "orthographic", "height"};
-constexpr std::string_view kOutputFields[] = {"width", "height", "shading", "background",
-                                              "samples"};
+constexpr std::string_view kOutputFields[] = {"width",   "height",   "shading", "background",
+                                              "samples", "exposure", "tonemap"};
 
 // In double, relative to the magnitudes involved, so that a view direction lost to float
 // rounding is caught too.
@@ -82,10 +82,13 @@ Output readOutput(const JsonNode &n) {
     if ((output.samples & (output.samples - 1)) != 0)
       failAt(f, fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", output.samples));
   }
+  if (const JsonNode f = member(n, "exposure")) output.exposure = readExposure(f);
+  if (const JsonNode f = member(n, "tonemap")) output.tonemap = readTonemap(f);
   return output;
 }
 
-Scene readScene(const JsonNode &root, const std::filesystem::path &dir, const LoadOptions &options) {
+Scene readScene(const JsonNode &root, const std::filesystem::path &dir,
+                const LoadOptions &options) {
   if (!root->is_object()) failAt("", "a scene must be a JSON object, got " + describeJson(*root));
   checkFields(root, kSceneFields);
   Scene scene;
@@ -109,8 +112,9 @@ Scene readScene(const JsonNode &root, const std::filesystem::path &dir, const Lo
 Result<Scene> parseScene(std::string_view text, const std::filesystem::path &source,
                          const LoadOptions &options) {
   Scene scene;
-  Result<void> read = readJsonText(
-      text, source, [&](const JsonNode &root) { scene = readScene(root, source.parent_path(), options); });
+  Result<void> read = readJsonText(text, source, [&](const JsonNode &root) {
+    scene = readScene(root, source.parent_path(), options);
+  });
   if (!read) return read.error();
   scene.source = source;
   return scene;

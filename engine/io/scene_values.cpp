@@ -2,7 +2,10 @@
 
 #include <cfloat>
 #include <cmath>
+#include <string_view>
+#include <vector>
 
+#include "core/text.h"
 #include "io/scene_loader.h"
 
 namespace sl {
@@ -70,6 +73,23 @@ std::string withArticle(std::string_view noun) {
   const bool vowel =
       !noun.empty() && std::string_view("aeiou").find(noun[0]) != std::string_view::npos;
   return fmt::format("{} {}", vowel ? "an" : "a", noun);
+}
+
+float readExposure(const JsonNode &n) {
+  const double stops = readNumber(n);
+  if (!(std::abs(stops) <= kMaxExposureStops))
+    failAt(n, fmt::format("must be a number of stops in [{}, {}], got {}", -kMaxExposureStops,
+                          kMaxExposureStops, stops));
+  return float(stops);
+}
+
+Tonemap readTonemap(const JsonNode &n) {
+  const std::string name = readString(n);
+  if (const std::optional<Tonemap> t = parseTonemap(name)) return *t;
+  std::vector<std::string_view> names;
+  for (Tonemap t : kTonemaps) names.push_back(toString(t));
+  failAt(n, fmt::format("unknown tonemap '{}'{}; expected none, reinhard, aces or neutral", name,
+                        spellingHint(name, names)));
 }
 
 } // namespace sl

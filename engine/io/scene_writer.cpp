@@ -106,6 +106,9 @@ Json outputJson(const Output &o) {
   j["shading"] = toString(o.shading);
   j["background"] = vec(o.background);
   j["samples"] = o.samples;
+  // Written only when set, so that scenes without a display transform are written as before.
+  if (o.exposure != 0.0f) j["exposure"] = number(o.exposure);
+  if (o.tonemap != Tonemap::None) j["tonemap"] = toString(o.tonemap);
   return j;
 }
 

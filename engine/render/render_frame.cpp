@@ -6,6 +6,7 @@
 #include "gpu/commands.h"
 #include "gpu/image.h"
 #include "scene/scene_warnings.h"
+#include "shading/display.h"
 #include "shading/lighting.h"
 
 namespace sl {
@@ -22,6 +23,12 @@ bool shininessAtRunTime(const DrawItem &d, const Scene &scene, const FrameOption
   if (o.shininessAtRunTime) return true;
   const std::uint32_t material = scene.objects[d.objectIndex].material;
   return material < o.shininessAtRunTimeFor.size() && o.shininessAtRunTimeFor[material] != 0;
+}
+
+// Whether `format` is one of the 8-bit targets (offscreen_target.h), which get the scene's
+// display transform; float targets keep linear values.
+bool eightBitTarget(VkFormat format) {
+  return format == VK_FORMAT_R8G8B8A8_SRGB || format == VK_FORMAT_R8G8B8A8_UNORM;
 }
 
 PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightCounts &lights,
@@ -43,7 +50,8 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
                                                          : s.shadowLayout.lightMask,
           .shininess = kind == PipelineKind::Constant || shininessAtRunTime(d, scene, o)
                            ? gpu::kShininessAtRunTime
-                           : shading::compiledShininess(gpu::materialShininess(d.material))};
+                           : shading::compiledShininess(gpu::materialShininess(d.material)),
+          .display = displayCurve(scene.output, !eightBitTarget(format))};
 }
 
 // Every object's depth from each shadow view, into that view's layer of the shadow-map array.
@@ -227,12 +235,15 @@ void recordObjectDraws(Renderer &r, const GpuScene &s, const Scene &scene, VkCom
 }
 
 // After the objects: the sky is shaded only where the depth is still the cleared far plane.
-void recordSky(Renderer &r, const GpuScene &s, VkCommandBuffer cmd, const OffscreenTarget &target) {
-  const PipelineVariantKey sky{.kind = PipelineKind::Sky,
-                               .lights = {},
-                               .specular = SpecularModel::Phong,
-                               .colorFormat = target.color.format,
-                               .samples = std::uint32_t(target.samples)};
+void recordSky(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
+               const OffscreenTarget &target) {
+  const PipelineVariantKey sky{
+      .kind = PipelineKind::Sky,
+      .lights = {},
+      .specular = SpecularModel::Phong,
+      .colorFormat = target.color.format,
+      .samples = std::uint32_t(target.samples),
+      .display = displayCurve(scene.output, !eightBitTarget(target.color.format))};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, graphicsPipeline(r, sky));
   if (s.draws.empty())
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
@@ -246,9 +257,13 @@ void recordMainPass(Renderer &r, const GpuScene &s, const Scene &scene, VkComman
                     const LightCounts &lights, const FrameOptions &o,
                     const OffscreenTarget &target) {
   prepareTarget(cmd, target);
-  beginMainRendering(cmd, target, scene.output.background);
+  // The clear colour goes through the same transform as what the pipelines draw.
+  beginMainRendering(cmd, target,
+                     eightBitTarget(target.color.format)
+                         ? displayedColor(scene.output, scene.output.background)
+                         : scene.output.background);
   recordObjectDraws(r, s, scene, cmd, lights, o, target);
-  if (scene.environment.enabled) recordSky(r, s, cmd, target);
+  if (scene.environment.enabled) recordSky(r, s, scene, cmd, target);
   vkCmdEndRendering(cmd);
 }
 

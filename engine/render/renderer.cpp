@@ -59,7 +59,8 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecTexture), k.texture},
           {std::uint32_t(gpu::kSpecProxy), k.proxy},
           {std::uint32_t(gpu::kSpecShadows), k.shadowLights},
-          {std::uint32_t(gpu::kSpecShininess), k.shininess}};
+          {std::uint32_t(gpu::kSpecShininess), k.shininess},
+          {std::uint32_t(gpu::kSpecDisplay), k.display}};
 }
 
 // The module of `file` that the key's pipeline uses: the production one, or for naive bits the
@@ -82,9 +83,10 @@ VkShaderModule shaderModule(Renderer &r, const PipelineVariantKey &key, const st
 
 std::string variantName(const PipelineVariantKey &k, const char *suffix) {
   constexpr const char *proxies[] = {"plane", "cylinder", "sphere", "box"};
+  constexpr const char *displays[] = {"", " display-none", " reinhard", " aces", " neutral"};
   if (k.kind == PipelineKind::Shadow) return "shadow (depth only)";
   return fmt::format(
-      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
+      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
       k.lights.directional, k.lights.point, k.lights.spot,
       k.specular == SpecularModel::Blinn ? "blinn" : "phong",
       k.shininess != gpu::kShininessAtRunTime ? fmt::format(" alpha{}", k.shininess) : "",
@@ -93,7 +95,7 @@ std::string variantName(const PipelineVariantKey &k, const char *suffix) {
       k.texture == gpu::kTextureMesh    ? " textured"
       : k.texture == gpu::kTextureProxy ? fmt::format(" mapped-{}", proxies[k.proxy % 4])
                                         : "",
-      k.shadowLights ? " shadows" : "");
+      k.shadowLights ? " shadows" : "", displays[k.display % 5]);
 }
 
 } // namespace
@@ -234,6 +236,7 @@ VkPipeline flatComputePipeline(Renderer &r, PipelineVariantKey key) {
   key.kind = PipelineKind::Flat; // a compute pass: no target format, no samples
   key.colorFormat = VK_FORMAT_UNDEFINED;
   key.samples = 1;
+  key.display = gpu::kDisplayLinear; // computes linear colours; flat.frag applies the transform
   if (auto it = r.flatComputePipelines.find(key); it != r.flatComputePipelines.end())
     return it->second;
   PipelineFeedback fb;

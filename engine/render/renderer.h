@@ -53,11 +53,14 @@ struct PipelineVariantKey {
   // kSpecShininess: the material's α when an integer in [0, 255] (lighting.h compiledShininess),
   // gpu::kShininessAtRunTime for pow at run time.
   std::uint32_t shininess = gpu::kShininessAtRunTime;
+  // kSpecDisplay: the display transform of an 8-bit target (shading/display.h displayCurve);
+  // gpu::kDisplayLinear compiles none in.
+  std::uint32_t display = gpu::kDisplayLinear;
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
                         k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples, k.environment,
-                        k.texture, k.proxy, k.shadowLights, k.shininess);
+                        k.texture, k.proxy, k.shadowLights, k.shininess, k.display);
     };
     return t(*this) < t(o);
   }

@@ -10,6 +10,26 @@ std::optional<ShadingMethod> parseShadingMethod(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<Tonemap> parseTonemap(std::string_view name) {
+  for (Tonemap tonemap : kAllTonemaps)
+    if (name == toString(tonemap)) return tonemap;
+  return std::nullopt;
+}
+
+const char *toString(Tonemap tonemap) {
+  switch (tonemap) {
+  case Tonemap::None:
+    return "none";
+  case Tonemap::Reinhard:
+    return "reinhard";
+  case Tonemap::Aces:
+    return "aces";
+  case Tonemap::Neutral:
+    return "neutral";
+  }
+  return "unknown";
+}
+
 const char *toString(ShadingMethod method) {
   switch (method) {
   case ShadingMethod::Flat:

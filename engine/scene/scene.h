@@ -25,6 +25,17 @@ std::optional<ShadingMethod>
 parseShadingMethod(std::string_view name); // "flat", "gouraud", "phong"
 const char *toString(ShadingMethod method);
 
+// The display curve of 8-bit outputs (Output::tonemap; shaders/include/shadelab/display.h).
+// None: clamp to [0, 1], as 8-bit outputs always did.
+enum class Tonemap : std::uint32_t { None, Reinhard, Aces, Neutral };
+inline constexpr Tonemap kAllTonemaps[] = {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces,
+                                           Tonemap::Neutral};
+std::optional<Tonemap> parseTonemap(std::string_view name); // "none", "reinhard", "aces", "neutral"
+const char *toString(Tonemap tonemap);
+// Output::exposure's range, in stops: 2^±16 spans any scene this renderer is meant for, and
+// keeps 2^exposure far from float's overflow.
+inline constexpr float kMaxExposureStops = 16.0f;
+
 enum class LightType : std::uint32_t {
   Ambient = gpu::kLightAmbient,
   Directional = gpu::kLightDirectional,
@@ -239,6 +250,10 @@ struct Output {
   ShadingMethod shading = ShadingMethod::Phong;
   glm::vec3 background{0.0f}; // linear RGB of pixels no object covers
   std::uint32_t samples = 1;  // MSAA samples per pixel: a power of two the device supports
+  // The display transform of 8-bit images and the window (docs/display.md): linear × 2^exposure,
+  // then the curve, then sRGB. Float images (EXR, HDR, PFM) keep the linear values.
+  float exposure = 0.0f; // stops, in [-kMaxExposureStops, kMaxExposureStops]
+  Tonemap tonemap = Tonemap::None;
   bool operator==(const Output &) const = default;
 };
 

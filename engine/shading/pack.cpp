@@ -1,5 +1,6 @@
 #include "shading/pack.h"
 
+#include "shading/display.h"
 #include "shading/shadow_views.h"
 
 #include <algorithm>
@@ -79,6 +80,7 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   if (env.type == EnvironmentType::Image)
     f.environment = gpu::withEnvironmentImage(f.environment, env.intensity);
   f.invViewProj = glm::inverse(viewProj);
+  f.exposure = glm::vec4(glm::vec3(exposureScale(scene.output.exposure)), 0.0f);
   const ShadowLayout shadows = shadowLayout(scene);
   std::uint32_t next = 0;
   for (std::uint32_t index : packedLightOrder(scene)) {

@@ -81,6 +81,16 @@ bool materialControls(Material &m, char &shininessEdited) {
   return changed;
 }
 
+// The window's (and 8-bit screenshots') display transform: output.exposure and output.tonemap,
+// written back by a scene save like any other edit.
+void displayControls(Output &o) {
+  constexpr std::array tonemaps = {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces,
+                                   Tonemap::Neutral};
+  enumCombo("tonemap", o.tonemap, tonemaps);
+  ImGui::SliderFloat("exposure (stops)", &o.exposure, -8.0f, 8.0f, "%.2f");
+  o.exposure = std::clamp(o.exposure, -kMaxExposureStops, kMaxExposureStops); // ctrl+click typing
+}
+
 } // namespace
 
 Overlay createOverlay(const GpuContext &c, const Window &window, const Swapchain &swapchain) {
@@ -154,6 +164,7 @@ void buildPanel(PanelState &s, bool visible) {
     ImGui::SameLine();
     ImGui::RadioButton("Phong", &method, 3);
     *s.shading = method == 0 ? std::nullopt : std::optional(ShadingMethod(method - 1));
+    displayControls(s.scene->output);
     if (!s.features.empty() && ImGui::CollapsingHeader("effects and passes"))
       ImGui::TextUnformatted(s.features.c_str());
     if (ImGui::CollapsingHeader("lights", ImGuiTreeNodeFlags_DefaultOpen))

@@ -81,6 +81,15 @@ const int kSpecShadows = 9;
 const int kSpecShininess = 10;
 const uint kShininessAtRunTime = 4096u;
 const uint kShadowLightsBeyond = 0x80000000u;
+// The display transform an 8-bit target's pipelines apply (display.h): kDisplayLinear compiles
+// none in (float targets, and `tonemap: none` at exposure 0: the model's values as they are, the
+// target's store clamps); the others scale by 2^exposure, apply a curve and clamp to [0, 1].
+const int kSpecDisplay = 11;
+const uint kDisplayLinear = 0u;
+const uint kDisplayNone = 1u;     // exposure, then clamp
+const uint kDisplayReinhard = 2u; // c / (1 + c) per channel
+const uint kDisplayAces = 3u;     // Narkowicz's fit of the ACES RRT+ODT
+const uint kDisplayNeutral = 4u;  // Khronos PBR Neutral
 
 // Workgroup size of the flat-shading compute pass (one invocation per triangle).
 const uint kFlatWorkgroupSize = 64u;

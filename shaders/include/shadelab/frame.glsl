@@ -5,6 +5,7 @@
 // reflection model. Include after `#extension GL_GOOGLE_include_directive : require`.
 #include "shadelab/config.h"
 #include "shadelab/gpu_types.h"
+#include "shadelab/display.h"
 
 // Light counts per type are specialization constants, not uniforms: the loops unroll, and
 // lavapipe does not recompile the vertex shader on every bind (../shared/LAVAPIPE.md).
@@ -30,6 +31,14 @@ bool castsShadows(uint i) {
 }
 
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
+
+// The display transform of an 8-bit target (config.h kDisplay*): with kDisplayLinear (every float
+// target, and `tonemap: none` at exposure 0) the branch folds away and the colour is as computed.
+layout(constant_id = kSpecDisplay) const uint displayCurve = kDisplayLinear;
+vec4 displayed(vec4 c) {
+  if (displayCurve == kDisplayLinear) return c;
+  return vec4(displayTransform(vec3(c), vec3(frame.exposure), displayCurve), c.w);
+}
 layout(set = 0, binding = kBindingLightTexels) uniform samplerBuffer lightTexels;
 // Member k (kLightTexel*) of light i. A member the model does not use is never fetched.
 vec4 lightTexel(uint i, int k) { return texelFetch(lightTexels, int(i) * kLightTexels + k); }

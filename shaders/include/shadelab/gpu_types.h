@@ -246,7 +246,10 @@ struct GpuFrame {
   mat4 invViewProj; // clip -> world: the sky pass unprojects each pixel with it
   // Puts `lights` 256 bytes in: the shaders read them through a texel view (kBindingLightTexels),
   // whose offset must be a multiple of minTexelBufferOffsetAlignment, which is at most 256.
-  vec4 reserved[2];
+  // rgb: 2^exposure (stops), the factor on linear values before the display curve (display.h);
+  // read only by pipelines with a display transform (kSpecDisplay), 1 otherwise. w: unused.
+  vec4 exposure;
+  vec4 reserved;
   GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot
 };
 

@@ -43,6 +43,7 @@ shadelab_test(test_raster_reference LIBS shadelab_reference SOURCES test_raster_
 shadelab_test(test_reference_shadows LIBS shadelab_reference SOURCES test_reference_shadows.cpp)
 shadelab_test(test_exact_reference LIBS shadelab_reference shadelab_io SOURCES test_exact_reference.cpp)
 shadelab_test(test_lecture_closed_forms LIBS shadelab_shading SOURCES test_lecture_closed_forms.cpp)
+shadelab_test(test_display LIBS shadelab_shading SOURCES test_display.cpp)
 shadelab_test(test_environment_closed_forms LIBS shadelab_shading SOURCES test_environment_closed_forms.cpp)
 shadelab_test(test_metrics LIBS shadelab_image SOURCES test_metrics.cpp)
 shadelab_test(test_mapping LIBS shadelab_scene SOURCES test_mapping.cpp)

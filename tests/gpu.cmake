@@ -28,6 +28,10 @@ target_compile_definitions(test_layout PRIVATE SHADELAB_GLSLANG="${GLSLANG_VALID
 shadelab_test(test_cli LIBS shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_cli shadelab)
+shadelab_test(test_display_cli LIBS shadelab_shading shadelab_image
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_display_cli.cpp)
+target_compile_definitions(test_display_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_display_cli shadelab)
 
 shadelab_test(test_bench LIBS shadelab_accuracy shadelab_render shadelab_reference nlohmann_json::nlohmann_json shadelab_io shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_bench.cpp)

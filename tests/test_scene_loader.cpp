@@ -771,5 +771,31 @@ TEST(SceneLoaderGltf, ModelObjectsArePlacedAndMaterialsOverriddenByName) {
   expectVec3(o->materials.at(o->objects[0].material).diffuse, glm::vec3(0, 1, 0));
 }
 
+// output.exposure and output.tonemap (docs/display.md): defaults that leave 8-bit images as they
+// were, every curve by name, and one-line errors naming the field.
+TEST(SceneLoader, ExposureAndTonemapAreReadAndChecked) {
+  Result<Scene> plain = parse(withOutput("{}"));
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  EXPECT_EQ(plain->output.exposure, 0.0f);
+  EXPECT_EQ(plain->output.tonemap, Tonemap::None);
+  Result<Scene> set = parse(withOutput(R"({"exposure": -2.5, "tonemap": "aces"})"));
+  ASSERT_TRUE(set.ok()) << set.error().message;
+  EXPECT_EQ(set->output.exposure, -2.5f);
+  EXPECT_EQ(set->output.tonemap, Tonemap::Aces);
+  for (Tonemap t : kAllTonemaps) {
+    Result<Scene> named = parse(withOutput(std::string(R"({"tonemap": ")") + toString(t) + "\"}"));
+    ASSERT_TRUE(named.ok()) << named.error().message;
+    EXPECT_EQ(named->output.tonemap, t);
+  }
+  EXPECT_TRUE(failsWith(withOutput(R"({"tonemap": "acse"})"), "output.tonemap",
+                        "unknown tonemap 'acse'; did you mean 'aces'?"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"tonemap": "filmic"})"), "output.tonemap",
+                        "unknown tonemap 'filmic'; expected none, reinhard, aces or neutral"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"tonemap": 2})"), "output.tonemap", "string"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"exposure": 16.5})"), "output.exposure",
+                        "must be a number of stops in [-16, 16], got 16.5"));
+  EXPECT_TRUE(failsWith(withOutput(R"({"exposure": "2"})"), "output.exposure", "number"));
+}
+
 } // namespace
 } // namespace sl

@@ -123,6 +123,9 @@ void compareObjects(Diff &d, const std::string &at, const Object &a, const Objec
   d.check("output.shading", a.output.shading, b.output.shading);
   d.check("output.background", a.output.background, b.output.background);
   d.check("output.samples", a.output.samples, b.output.samples);
+  d.check("output.exposure", a.output.exposure, b.output.exposure);
+  d.check("output.tonemap", std::string(toString(a.output.tonemap)),
+          std::string(toString(b.output.tonemap)));
   const Environment &v = a.environment, &w = b.environment;
   d.check("environment.enabled", v.enabled, w.enabled);
   d.check("environment.type", v.type, w.type);
@@ -242,7 +245,7 @@ const char *kEveryField = R"({
   "camera": {"position": [1.5, 2, 3.25], "target": [0, 0.1, 0], "up": [0.1, 1, 0], "fov_y": 33.3,
              "near": 0.25, "far": 55, "orthographic": true, "height": 3.7},
   "output": {"width": 64, "height": 48, "shading": "gouraud", "background": [0.1, 0.2, 0.3],
-             "samples": 4},
+             "samples": 4, "exposure": -1.25, "tonemap": "neutral"},
   "environment": {"type": "image", "image": "textures/sky.png", "colorspace": "linear",
                   "intensity": 1.7},
   "lights": [
@@ -303,6 +306,8 @@ TEST(SceneWriter, EveryFieldRoundTrips) {
   const std::string text = expectRoundTrip(*scene, dir / "saved/every.json");
   EXPECT_NE(text.find("\"../scenes/textures/wood.png\""), std::string::npos) << text;
   EXPECT_NE(text.find("\"shadows\": {"), std::string::npos) << text;
+  EXPECT_EQ(scene->output.exposure, -1.25f);
+  EXPECT_EQ(scene->output.tonemap, Tonemap::Neutral);
   // Numbers are written as the shortest decimal, arrays of numbers on one line.
   EXPECT_NE(text.find("\"fov_y\": 33.3,"), std::string::npos) << text;
   EXPECT_NE(text.find("\"rotation\": 33"), std::string::npos) << text;
@@ -329,6 +334,9 @@ TEST(SceneWriter, EditedValuesAreWrittenAndDirectionsStayUnit) {
   }
   for (Material &m : scene->materials) m.shininess = m.shininess * 1.1f + 0.01f;
   scene->camera.position = glm::vec3(0.123456789f, 1.987654321f, 3.3333333f);
+  // As the panel's slider and combo leave them: any float within the range, any curve.
+  scene->output.exposure = 0.7312345f;
+  scene->output.tonemap = Tonemap::Aces;
   expectRoundTrip(*scene, dir / "edited.json");
 }
 

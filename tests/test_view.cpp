@@ -294,6 +294,28 @@ TEST_F(View, UneditedScreenshotEqualsRendersFileBitForBit) {
   }
 }
 
+// The window's display transform is render's: the same pipelines (kSpecDisplay) draw into the
+// same sRGB target, so a screenshot with --tonemap and --exposure is render's file byte for byte,
+// and an EXR screenshot keeps the linear values (docs/display.md).
+TEST_F(View, TonemappedScreenshotEqualsRenderBitForBit) {
+  for (const char *tonemap : {"reinhard", "aces", "neutral"}) {
+    const std::string args = std::string("--tonemap ") + tonemap + " --exposure 1.5";
+    const fs::path shot = dir / (std::string("view_") + tonemap + ".png");
+    ViewRun r = view(args + " --frames 1 --screenshot " + shot.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string expected = render(std::string("render_") + tonemap + ".png", args);
+    EXPECT_TRUE(readFile(shot) == readFile(expected)) << "8-bit files differ; " << tonemap;
+    EXPECT_FALSE(readFile(shot) == readFile(render("plain.png", "")))
+        << tonemap << " changed nothing";
+  }
+  const fs::path exr = dir / "view.exr";
+  ViewRun r = view("--tonemap aces --exposure 2 --frames 1 --screenshot " + exr.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  Result<ImageF> a = readImage(exr), b = readImage(render("plain.exr", ""));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(a->pixels == b->pixels) << "the EXR screenshot is not the linear image";
+}
+
 // A material's α edited live (the script's `material`, as the panel's drag) switches that material
 // to pow at run time: the image is `render` of the scene file with that α written in, within the
 // agreement of pow and the compiled-in integer power (measured 9.8e-7 on lavapipe, here for the

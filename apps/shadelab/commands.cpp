@@ -3,12 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <string_view>
-#include <vector>
 
 #include <fmt/format.h>
 
-#include "core/text.h"
 #include "io/scene_loader.h"
 
 namespace sl::app {
@@ -45,10 +42,8 @@ Result<float> parseExposure(const std::string &text) {
 
 Result<Tonemap> parseTonemapOption(const std::string &name) {
   if (const std::optional<Tonemap> t = parseTonemap(name)) return *t;
-  std::vector<std::string_view> names;
-  for (Tonemap t : kAllTonemaps) names.push_back(toString(t));
   return Error{fmt::format("unknown tonemap '{}'{} (none, reinhard, aces, neutral)", name,
-                           spellingHint(name, names))};
+                           tonemapSpellingHint(name))};
 }
 
 // A check that runs `parse` on the value while the line is parsed, so that a bad value is a usage

@@ -2,10 +2,7 @@
 
 #include <cfloat>
 #include <cmath>
-#include <string_view>
-#include <vector>
 
-#include "core/text.h"
 #include "io/scene_loader.h"
 
 namespace sl {
@@ -86,10 +83,8 @@ float readExposure(const JsonNode &n) {
 Tonemap readTonemap(const JsonNode &n) {
   const std::string name = readString(n);
   if (const std::optional<Tonemap> t = parseTonemap(name)) return *t;
-  std::vector<std::string_view> names;
-  for (Tonemap t : kTonemaps) names.push_back(toString(t));
   failAt(n, fmt::format("unknown tonemap '{}'{}; expected none, reinhard, aces or neutral", name,
-                        spellingHint(name, names)));
+                        tonemapSpellingHint(name)));
 }
 
 } // namespace sl

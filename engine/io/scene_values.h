@@ -57,11 +57,8 @@ inline constexpr std::array kShadingMethods = {ShadingMethod::Flat, ShadingMetho
                                                ShadingMethod::Phong};
 // output.exposure (and a batch job's "exposure"): stops in [-kMaxExposureStops, kMaxExposureStops].
 float readExposure(const JsonNode &n);
-// output.tonemap (and a batch job's "tonemap"): one of kTonemaps by name; a misspelt one gets the
-// nearest name as a hint ("acse": did you mean 'aces'?).
+// output.tonemap (and a batch job's "tonemap"): one of kAllTonemaps by name; a misspelt one gets
+// the nearest name as a hint ("acse": did you mean 'aces'?).
 Tonemap readTonemap(const JsonNode &n);
-
-inline constexpr std::array kTonemaps = {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces,
-                                         Tonemap::Neutral};
 
 } // namespace sl

@@ -1,5 +1,9 @@
 #include "scene/scene.h"
 
+#include <vector>
+
+#include "core/text.h"
+
 namespace sl {
 
 // The names here are the ones scene files use (docs/scene-format.md); the loader parses with them.
@@ -14,6 +18,12 @@ std::optional<Tonemap> parseTonemap(std::string_view name) {
   for (Tonemap tonemap : kAllTonemaps)
     if (name == toString(tonemap)) return tonemap;
   return std::nullopt;
+}
+
+std::string tonemapSpellingHint(std::string_view name) {
+  std::vector<std::string_view> names;
+  for (Tonemap t : kAllTonemaps) names.push_back(toString(t));
+  return spellingHint(name, names);
 }
 
 const char *toString(Tonemap tonemap) {

@@ -28,10 +28,12 @@ const char *toString(ShadingMethod method);
 // The display curve of 8-bit outputs (Output::tonemap; shaders/include/shadelab/display.h).
 // None: clamp to [0, 1], as 8-bit outputs always did.
 enum class Tonemap : std::uint32_t { None, Reinhard, Aces, Neutral };
-inline constexpr Tonemap kAllTonemaps[] = {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces,
-                                           Tonemap::Neutral};
+inline constexpr std::array kAllTonemaps = {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces,
+                                            Tonemap::Neutral};
 std::optional<Tonemap> parseTonemap(std::string_view name); // "none", "reinhard", "aces", "neutral"
 const char *toString(Tonemap tonemap);
+// "; did you mean 'aces'?" for a misspelt tonemap name (core/text.h spellingHint), else "".
+std::string tonemapSpellingHint(std::string_view name);
 // Output::exposure's range, in stops: 2^±16 spans any scene this renderer is meant for, and
 // keeps 2^exposure far from float's overflow.
 inline constexpr float kMaxExposureStops = 16.0f;

@@ -84,9 +84,7 @@ bool materialControls(Material &m, char &shininessEdited) {
 // The window's (and 8-bit screenshots') display transform: output.exposure and output.tonemap,
 // written back by a scene save like any other edit.
 void displayControls(Output &o) {
-  constexpr std::array tonemaps = {Tonemap::None, Tonemap::Reinhard, Tonemap::Aces,
-                                   Tonemap::Neutral};
-  enumCombo("tonemap", o.tonemap, tonemaps);
+  enumCombo("tonemap", o.tonemap, kAllTonemaps);
   ImGui::SliderFloat("exposure (stops)", &o.exposure, -8.0f, 8.0f, "%.2f");
   o.exposure = std::clamp(o.exposure, -kMaxExposureStops, kMaxExposureStops); // ctrl+click typing
 }

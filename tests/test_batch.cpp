@@ -363,6 +363,11 @@ TEST(SceneReuse, OnlyWhatTheUploadDoesNotHoldMayDiffer) {
       {"camera", [](Scene &s) { s.camera.position.x += 1; }},
       {"size", [](Scene &s) { s.output.width = 40; }},
       {"samples", [](Scene &s) { s.output.samples = 4; }},
+      {"display transform",
+       [](Scene &s) {
+         s.output.exposure = 1.5f;
+         s.output.tonemap = Tonemap::Aces;
+       }},
       {"light colour", [](Scene &s) { s.lights[1].diffuse = glm::vec3(1, 0, 0); }},
   };
   for (const auto &[what, change] : whole) {

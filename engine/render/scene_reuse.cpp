@@ -27,6 +27,9 @@ SceneReuse sceneReuse(Scene uploaded, const Scene &next) {
   uploaded.output.width = next.output.width;
   uploaded.output.height = next.output.height;
   uploaded.output.samples = next.output.samples;
+  // The display transform is read per frame (the frame block, the pipelines' key).
+  uploaded.output.exposure = next.output.exposure;
+  uploaded.output.tonemap = next.output.tonemap;
   if (shadowLayout(uploaded) == shadowLayout(next)) uploaded.lights = next.lights;
   const bool materialsDiffer = uploaded.materials != next.materials;
   if (materialsDiffer && uploaded.materials.size() == next.materials.size())

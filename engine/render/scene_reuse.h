@@ -18,7 +18,8 @@ enum class SceneReuse {
 // What uploadScene does not read, and so is not compared: the camera and the lights (updateFrame
 // writes them each frame), except the shadow layout the lights make (the shadow maps' size and
 // layers, which pipelines compile in), which must be equal; the output's size and sample count
-// (the target's, useTarget); and each material's values that the draws carry (packMaterial's
+// (the target's, useTarget); its exposure and tonemap (the frame block and the pipelines' key,
+// each frame); and each material's values that the draws carry (packMaterial's
 // inputs and the specular model: refreshMaterials rewrites them). A material's texture, and every
 // other field, must be equal. `uploaded` is the scene the GpuScene was uploaded from, consumed.
 SceneReuse sceneReuse(Scene uploaded, const Scene &next);

@@ -316,6 +316,19 @@ TEST_F(View, TonemappedScreenshotEqualsRenderBitForBit) {
   EXPECT_TRUE(a->pixels == b->pixels) << "the EXR screenshot is not the linear image";
 }
 
+// The panel's combo and slider (the script's `display`, mid-session): the new curve's pipelines
+// and the exposure in the frame block give render's file with those options, byte for byte.
+TEST_F(View, DisplayEditedLiveEqualsRenderWithThoseOptions) {
+  const fs::path shot = dir / "view.png";
+  ViewRun r = view("--script " +
+                   script("frames 1\ndisplay neutral -0.75\nscreenshot " + shot.string() + "\n"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string expected = render("render.png", "--tonemap neutral --exposure -0.75");
+  EXPECT_TRUE(readFile(shot) == readFile(expected));
+  EXPECT_FALSE(parseInputScript("display filmic 1\n", "s").ok());
+  EXPECT_FALSE(parseInputScript("display aces 17\n", "s").ok());
+}
+
 // A material's α edited live (the script's `material`, as the panel's drag) switches that material
 // to pow at run time: the image is `render` of the scene file with that α written in, within the
 // agreement of pow and the compiled-in integer power (measured 9.8e-7 on lavapipe, here for the

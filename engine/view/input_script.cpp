@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "scene/scene.h"
+
 namespace sl {
 
 namespace {
@@ -81,9 +83,14 @@ Result<std::vector<ScriptEvent>> parseInputScript(std::string_view text,
       if (!(line >> e.name >> field) || field != "shininess" || !(line >> e.values[0]) ||
           !(e.values[0] >= 0.0f && std::isfinite(e.values[0])))
         return bad("material: expected NAME shininess ALPHA, ALPHA >= 0");
+    } else if (op == "display") {
+      e.op = ScriptOp::Display;
+      if (!(line >> e.name >> e.values[0]) || !parseTonemap(e.name) ||
+          !(std::abs(e.values[0]) <= kMaxExposureStops))
+        return bad("display: expected TONEMAP (none, reinhard, aces, neutral) STOPS (-16..16)");
     } else {
       return bad(fmt::format("unknown event '{}' (frames, key, hold, drag, scroll, resize, "
-                             "screenshot, wait-reload, material)",
+                             "screenshot, wait-reload, material, display)",
                              op));
     }
     std::string extra;

@@ -14,6 +14,8 @@
 //                             failed compile; fails on timeout or when hot reload is off
 //   material NAME shininess A set material NAME's α to A (>= 0) as the panel's drag does: from
 //                             then on it is raised with pow at run time
+//   display TONEMAP STOPS     set output.tonemap and output.exposure as the panel's combo and
+//                             slider do (docs/display.md)
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -24,13 +26,25 @@
 
 namespace sl {
 
-enum class ScriptOp { Frames, Key, Hold, Drag, Scroll, Resize, Screenshot, WaitReload, Material };
+enum class ScriptOp {
+  Frames,
+  Key,
+  Hold,
+  Drag,
+  Scroll,
+  Resize,
+  Screenshot,
+  WaitReload,
+  Material,
+  Display
+};
 
 struct ScriptEvent {
   ScriptOp op;
-  // key name, drag button ("left", "right", "middle"), screenshot path, material name
+  // key name, drag button ("left", "right", "middle"), screenshot path, material name,
+  // tonemap name
   std::string name;
-  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h; wait: s; α
+  float values[4] = {0, 0, 0, 0}; // drag: x0 y0 x1 y1; scroll: dy; resize: w h; wait: s; α; stops
   std::uint32_t count = 1;        // frames, hold frames, drag steps
   std::uint32_t line = 0;         // 1-based, for messages
 };

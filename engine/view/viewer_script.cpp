@@ -97,6 +97,10 @@ bool replay(ViewerFrame &f, ViewerState &s, ScriptInput &in, const ScriptEvent &
       return false;
     }
     return frames(1);
+  case ScriptOp::Display:
+    s.scene.output.tonemap = *parseTonemap(e.name); // checked when the script was read
+    s.scene.output.exposure = e.values[0];
+    return frames(1);
   case ScriptOp::WaitReload:
     if (Result<void> ok = waitForReload(f, s, in, e); !ok) {
       s.failure = ok.error();

@@ -247,7 +247,7 @@ struct GpuFrame {
   // Puts `lights` 256 bytes in: the shaders read them through a texel view (kBindingLightTexels),
   // whose offset must be a multiple of minTexelBufferOffsetAlignment, which is at most 256.
   // rgb: 2^exposure (stops), the factor on linear values before the display curve (display.h);
-  // read only by pipelines with a display transform (kSpecDisplay), 1 otherwise. w: unused.
+  // read only by pipelines with a display transform (kSpecDisplay != kDisplayLinear). w: unused.
   vec4 exposure;
   vec4 reserved;
   GpuLight lights[kMaxLights]; // sorted by type: ambient, directional, point, spot

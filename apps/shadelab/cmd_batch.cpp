@@ -30,6 +30,7 @@ struct BatchCommandOptions {
   std::string progress = "auto";
   std::string assetRoot;
   std::vector<std::string> overrides; // -D
+  DisplayOptions display;
   DeviceOptions device;
 };
 
@@ -72,6 +73,8 @@ int runBatchCommand(const BatchCommandOptions &o) {
                              .shard = shard,
                              .assetRoot = o.assetRoot,
                              .overrides = o.overrides,
+                             .exposure = exposureOption(o.display),
+                             .tonemap = tonemapOption(o.display),
                              .pngCompression = o.pngCompression};
   const BatchReport report = runBatch(*file, slice, options);
   const std::string summary = batchSummaryJson(*file, report);
@@ -115,6 +118,7 @@ void defineBatchOptions(CLI::App &cmd, BatchCommandOptions &o) {
       ->check(CLI::IsMember({"auto", "bar", "log", "none"}));
   addAssetRootOption(cmd, o.assetRoot);
   addOverrideOption(cmd, o.overrides);
+  addDisplayOptions(cmd, o.display);
   addDeviceOptions(cmd, o.device);
 }
 

@@ -39,6 +39,22 @@ Result<void> checkOverride(const std::string &text) {
   return Error{parsed.error().message.substr(3)};
 }
 
+// STOPS: a finite number in [-kMaxExposureStops, kMaxExposureStops].
+Result<float> parseExposure(const std::string &text) {
+  char *end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(std::abs(v) <= kMaxExposureStops))
+    return Error{fmt::format("expected a number of stops in [{}, {}], got '{}'", -kMaxExposureStops,
+                             kMaxExposureStops, text)};
+  return float(v);
+}
+
+Result<Tonemap> parseTonemapOption(const std::string &name) {
+  if (const std::optional<Tonemap> t = parseTonemap(name)) return *t;
+  return Error{fmt::format("unknown tonemap '{}'{} (none, reinhard, aces, neutral)", name,
+                           tonemapSpellingHint(name))};
+}
+
 // A check that runs `parse` on the value while the line is parsed, so that a bad value is a usage
 // error (exit 2) named by its option, before the command runs.
 template <class T> CLI::Validator checkedBy(Result<T> (*parse)(const std::string &)) {
@@ -110,6 +126,32 @@ void addShadingOption(CLI::App &cmd, std::string &shading, const std::string &he
 
 void addSamplesOption(CLI::App &cmd, int &samples, const std::string &help) {
   cmd.add_option("--samples", samples, help)->check(CLI::Range(1, 64));
+}
+
+void addDisplayOptions(CLI::App &cmd, DisplayOptions &o) {
+  cmd.add_option("--exposure", o.exposure,
+                 "8-bit outputs and the window: scale linear values by 2^STOPS before the tonemap "
+                 "(overrides output.exposure; float outputs keep linear values)")
+      ->check(checkedBy(parseExposure));
+  cmd.add_option("--tonemap", o.tonemap,
+                 "8-bit outputs and the window: none (clamp, the default), reinhard, aces or "
+                 "neutral (Khronos PBR Neutral); overrides output.tonemap (docs/display.md)")
+      ->check(checkedBy(parseTonemapOption));
+}
+
+std::optional<float> exposureOption(const DisplayOptions &o) {
+  if (o.exposure.empty()) return std::nullopt;
+  return *parseExposure(o.exposure); // checked while the line was parsed
+}
+
+std::optional<Tonemap> tonemapOption(const DisplayOptions &o) {
+  if (o.tonemap.empty()) return std::nullopt;
+  return *parseTonemapOption(o.tonemap);
+}
+
+void applyDisplayOptions(const DisplayOptions &o, Output &output) {
+  if (const std::optional<float> e = exposureOption(o)) output.exposure = *e;
+  if (const std::optional<Tonemap> t = tonemapOption(o)) output.tonemap = *t;
 }
 
 CLI::Validator finiteNumber(bool allowZero) {

@@ -99,14 +99,16 @@ Result<std::vector<Camera>> pathCameras(const Json &base, const BatchJob &job,
   return cameras;
 }
 
-// The job's size and samples as scene fields, so that -D output.width and output.samples, applied
-// after them, win.
+// The job's output fields (size, samples, exposure, tonemap) as scene fields, so that -D
+// output.width and the others, applied after them, win.
 void foldSizeAndSamples(Json &scene, const BatchJob &job) {
-  if (!job.size && !job.samples) return;
+  if (!job.size && !job.samples && !job.exposure && !job.tonemap) return;
   Json &output = scene["output"];
   if (!output.is_object()) output = Json::object(); // the loader reported any other value
   if (job.size) output["width"] = job.size->x, output["height"] = job.size->y;
   if (job.samples) output["samples"] = *job.samples;
+  if (job.exposure) output["exposure"] = *job.exposure;
+  if (job.tonemap) output["tonemap"] = toString(*job.tonemap);
 }
 
 // The scene file's JSON with the job's overrides and then the command line's -D applied.
@@ -198,6 +200,8 @@ Result<JobScene> prepareJobScene(const JobFile &file, const BatchJob &job,
     scene.output.height = job.size->y;
   }
   if (job.samples && defines->empty()) scene.output.samples = *job.samples;
+  if (job.exposure && defines->empty()) scene.output.exposure = *job.exposure;
+  if (job.tonemap && defines->empty()) scene.output.tonemap = *job.tonemap;
   if (!job.cameraPath.empty()) {
     Result<std::vector<Camera>> cameras =
         pathCameras(sceneJson.value("camera", Json::object()), job, file.path);

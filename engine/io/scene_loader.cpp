@@ -25,8 +25,8 @@ constexpr std::string_view kSceneFields[] = {"comment",   "camera",  "output",  
                                              "materials", "objects", "environment"};
 constexpr std::string_view kCameraFields[] = {"position", "target", "up",           "fov_y",
                                               "near",     "far",    "orthographic", "height"};
-constexpr std::string_view kOutputFields[] = {"width", "height", "shading", "background",
-                                              "samples"};
+constexpr std::string_view kOutputFields[] = {"width",   "height",   "shading", "background",
+                                              "samples", "exposure", "tonemap"};
 
 // In double, relative to the magnitudes involved, so that a view direction lost to float
 // rounding is caught too.
@@ -83,6 +83,8 @@ Output readOutput(const JsonNode &n) {
     if ((output.samples & (output.samples - 1)) != 0)
       failAt(f, fmt::format("must be a power of two (1, 2, 4, 8, ...), got {}", output.samples));
   }
+  if (const JsonNode f = member(n, "exposure")) output.exposure = readExposure(f);
+  if (const JsonNode f = member(n, "tonemap")) output.tonemap = readTonemap(f);
   return output;
 }
 

@@ -72,4 +72,19 @@ std::string withArticle(std::string_view noun) {
   return fmt::format("{} {}", vowel ? "an" : "a", noun);
 }
 
+float readExposure(const JsonNode &n) {
+  const double stops = readNumber(n);
+  if (!(std::abs(stops) <= kMaxExposureStops))
+    failAt(n, fmt::format("must be a number of stops in [{}, {}], got {}", -kMaxExposureStops,
+                          kMaxExposureStops, stops));
+  return float(stops);
+}
+
+Tonemap readTonemap(const JsonNode &n) {
+  const std::string name = readString(n);
+  if (const std::optional<Tonemap> t = parseTonemap(name)) return *t;
+  failAt(n, fmt::format("unknown tonemap '{}'{}; expected none, reinhard, aces or neutral", name,
+                        tonemapSpellingHint(name)));
+}
+
 } // namespace sl

@@ -55,5 +55,10 @@ std::string withArticle(std::string_view noun);
 
 inline constexpr std::array kShadingMethods = {ShadingMethod::Flat, ShadingMethod::Gouraud,
                                                ShadingMethod::Phong};
+// output.exposure (and a batch job's "exposure"): stops in [-kMaxExposureStops, kMaxExposureStops].
+float readExposure(const JsonNode &n);
+// output.tonemap (and a batch job's "tonemap"): one of kAllTonemaps by name; a misspelt one gets
+// the nearest name as a hint ("acse": did you mean 'aces'?).
+Tonemap readTonemap(const JsonNode &n);
 
 } // namespace sl

@@ -38,9 +38,6 @@ struct BatchOptions {
   std::filesystem::path assetRoot;    // --asset-root: replaces every job's "asset_root"
   std::vector<std::string> overrides; // -D PATH=VALUE: applied to every job's scene after the
                                       // job's own overrides (job_scene.h)
-  bool handleSignals = true;          // SIGINT/SIGTERM stop the batch cleanly
-  Shard shard;                        // for the report only: the caller chose the items
-  std::filesystem::path assetRoot;    // --asset-root: replaces every job's "asset_root"
   std::optional<float> exposure;      // --exposure: replaces every job's and scene's (stops)
   std::optional<Tonemap> tonemap;     // --tonemap: likewise
   int pngCompression = 1; // zlib level of PNG outputs (0–9; −1: OpenImageIO's default, 6):

@@ -64,7 +64,9 @@ TEST_F(DisplayCli, FloatOutputsKeepTheLinearValues) {
     std::size_t differing = 0;
     for (std::size_t i = 0; i < a->pixels.size(); ++i) differing += a->pixels[i] != b->pixels[i];
     EXPECT_EQ(differing, 0u) << ext;
-    if (std::string(ext) == ".pfm") EXPECT_TRUE(readFile(plain) == readFile(mapped));
+    if (std::string(ext) == ".pfm") {
+      EXPECT_TRUE(readFile(plain) == readFile(mapped));
+    }
   }
 }
 

@@ -615,6 +615,33 @@ TEST_F(Cli, RendersAGltfModelAndPicksItsCameras) {
   EXPECT_FALSE(fs::exists(none));
 }
 
+// The default light rig is calibrated (io/gltf_scene.cpp): glTF's default material (a white rough
+// metal, Cameras.gltf) stays at or below 1 in every method, and a white dielectric sphere
+// (AnimatedMorphSphere) peaks at the closed form Ia + |Id_key·l_key + Id_fill·l_fill| = 0.765 (its
+// visible side holds that normal), plus at most ks·Is_key = 0.008 of highlight. The old rig reached
+// 1.56 on the metal and 1.06 on the sphere.
+TEST_F(Cli, TheDefaultRigKeepsWhiteModelsAtOrBelowOne) {
+  const fs::path data = fs::path(SHADELAB_TEST_DATA_DIR) / "gltf/assimp";
+  const auto brightest = [&](const fs::path &model, const char *shading) {
+    const fs::path out = dir / (std::string(shading) + ".exr");
+    const CliRun r = shadelab("render " + model.string() + " --shading " + shading +
+                              " --size 128x128 -o " + out.string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    Result<ImageF> img = readImage(out);
+    if (!img) return -1.0f;
+    float m = 0.0f;
+    for (const glm::vec4 &p : img->pixels)
+      if (p.a > 0.0f) m = std::max({m, p.r, p.g, p.b});
+    return m;
+  };
+  for (const char *shading : {"flat", "gouraud", "phong"})
+    EXPECT_LE(brightest(data / "cameras/Cameras.gltf", shading), 1.0f) << shading;
+  const float sphere =
+      brightest(data / "AnimatedMorphSphere/glTF/AnimatedMorphSphere.gltf", "phong");
+  EXPECT_GE(sphere, 0.745f);
+  EXPECT_LE(sphere, 0.775f);
+}
+
 TEST_F(Cli, HelpDescribesEveryRenderOption) {
   CliRun r = shadelab("render --help");
   ASSERT_EQ(r.status, 0);

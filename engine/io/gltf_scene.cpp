@@ -67,16 +67,22 @@ Camera framingCamera(glm::vec3 lo, glm::vec3 hi, float aspect) {
   return c;
 }
 
+// Calibrated so that a white surface stays at or below 1 under it, diffuse or metal: the largest
+// value is at most Ia + |Id_key·l_key + Id_fill·l_fill| + Is_key (the two diffuse terms peak
+// together at the normal along their weighted sum; a rough metal's specular is near Is_key over
+// the whole lit side) = 0.10 + 0.665 + 0.20 = 0.965, and 0.773 for a white dielectric (ks 0.04).
+// The earlier rig (0.15, 0.85/0.5, 0.3) reached 1.56 on glTF's default material (a white metal),
+// so models without materials clipped to flat white.
 std::vector<Light> defaultLightRig() {
   Light ambient{.type = LightType::Ambient, .name = "default ambient"};
-  ambient.ambient = glm::vec3(0.15f);
+  ambient.ambient = glm::vec3(0.1f);
   Light key{.type = LightType::Directional, .name = "default key"};
   key.direction = normalizedDirection(glm::vec3(-0.5f, -0.7f, -0.6f));
-  key.diffuse = glm::vec3(0.85f);
-  key.specular = glm::vec3(0.5f);
+  key.diffuse = glm::vec3(0.62f);
+  key.specular = glm::vec3(0.2f);
   Light fill{.type = LightType::Directional, .name = "default fill"};
   fill.direction = normalizedDirection(glm::vec3(0.7f, -0.2f, -0.4f));
-  fill.diffuse = glm::vec3(0.3f);
+  fill.diffuse = glm::vec3(0.22f);
   return {ambient, key, fill};
 }
 

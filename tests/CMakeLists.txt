@@ -57,6 +57,8 @@ shadelab_test(test_gltf_models LIBS shadelab_io shadelab_image SOURCES test_gltf
 shadelab_test(test_gltf_files LIBS shadelab_io shadelab_image SOURCES test_gltf_files.cpp)
 shadelab_test(test_scene_writer LIBS shadelab_io shadelab_image SOURCES test_scene_writer.cpp)
 shadelab_test(test_cube_environment LIBS shadelab_io shadelab_image SOURCES test_cube_environment.cpp)
+# The showcase sky (scripts/make_sky.py) against Preetham et al.'s closed form.
+shadelab_test(test_showcase_sky LIBS shadelab_io PkgConfig::OIIO SOURCES test_showcase_sky.cpp)
 shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)
 shadelab_test(test_png_decoder LIBS shadelab_image PkgConfig::OIIO PkgConfig::PNG
               SOURCES test_png_decoder.cpp)

@@ -2,7 +2,9 @@
 // and with the options the command uses: what a user runs first must pass (issue 16: shadows.json
 // failed under every pipeline, box_on_plane.json under Gouraud). A scene added to data/scenes is
 // covered without touching this file. Also the checker's sky: a scene lit only by an ambient
-// light under a bright sky failed the bound at every sky pixel.
+// light under a bright sky failed the bound at every sky pixel. A scene whose shadows the
+// reference cannot trace (a glTF model under a shadowing light: data/scenes/showcase) is checked
+// as shipped and compared with its shadows off.
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -31,6 +33,23 @@ std::vector<std::string> shippedScenes() {
 
 class CheckShipped : public GpuTest, public ::testing::WithParamInterface<std::string> {};
 
+// Whether the CPU reference cannot trace the scene's shadows: a light casts them and an object is
+// a mesh from a file (the showcase's glTF model under its sun), which its shadow rays cannot
+// intersect (raster_reference.h, shadowsTraced).
+bool shadowsUntraced(const Scene &scene) {
+  const bool fromFile =
+      std::any_of(scene.objects.begin(), scene.objects.end(),
+                  [](const Object &o) { return o.mesh.type == MeshType::Triangles; });
+  const bool shadowed = std::any_of(scene.lights.begin(), scene.lights.end(),
+                                    [](const Light &l) { return l.shadows.enabled; });
+  return fromFile && shadowed;
+}
+
+Scene withoutShadows(Scene scene) {
+  for (Light &l : scene.lights) l.shadows.enabled = false;
+  return scene;
+}
+
 TEST_P(CheckShipped, PassesUnderEveryPipeline) {
   const std::string path = std::string(SHADELAB_SOURCE_DIR) + "/data/scenes/" + GetParam();
   Result<Scene> scene = loadSceneFile(path);
@@ -38,12 +57,25 @@ TEST_P(CheckShipped, PassesUnderEveryPipeline) {
   const CheckOptions options = defaultCheckOptions(*scene);
   const CheckResult result = checkScene(session, *scene, options);
   ASSERT_EQ(result.methods.size(), 3u);
+  const bool untraced = shadowsUntraced(*scene);
   for (const MethodCheck &m : result.methods) {
     EXPECT_TRUE(m.passed()) << GetParam() << " " << describe(m, options);
-    EXPECT_TRUE(m.compared) << GetParam() << " " << describe(m, options);
+    // Such a scene passes the value checks and the bound as shipped, uncompared; the reference
+    // then compares everything but the shadows, below.
+    EXPECT_EQ(m.compared, !untraced) << GetParam() << " " << describe(m, options);
+    if (untraced) continue;
     // The masks leave most of the image compared: a check that compares nothing passes
     // anything.
     EXPECT_GT(m.comparedPixels, m.scan.covered / 2) << GetParam() << " " << describe(m, options);
+  }
+  if (!untraced) return;
+  const CheckResult unshadowed = checkScene(session, withoutShadows(*scene), options);
+  ASSERT_EQ(unshadowed.methods.size(), 3u);
+  for (const MethodCheck &m : unshadowed.methods) {
+    const std::string what = GetParam() + " without shadows: " + describe(m, options);
+    EXPECT_TRUE(m.passed()) << what;
+    EXPECT_TRUE(m.compared) << what;
+    EXPECT_GT(m.comparedPixels, m.scan.covered / 2) << what;
   }
 }
 

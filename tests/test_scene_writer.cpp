@@ -207,8 +207,8 @@ std::string expectRoundTrip(const Scene &scene, const fs::path &file) {
 std::vector<fs::path> projectScenes() {
   std::vector<fs::path> scenes;
   const fs::path root(SHADELAB_SOURCE_DIR);
-  for (const fs::path &dir :
-       {root / "data/scenes", root / "data/scenes/gallery", root / "tests/hard"})
+  for (const fs::path &dir : {root / "data/scenes", root / "data/scenes/gallery",
+                              root / "data/scenes/showcase", root / "tests/hard"})
     for (const auto &entry : fs::directory_iterator(dir))
       if (entry.path().extension() == ".json") scenes.push_back(entry.path());
   std::sort(scenes.begin(), scenes.end());

@@ -115,7 +115,7 @@ TEST(ShowcaseSky, LuminanceFollowsPreethamAcrossTheSky) {
       // Half floats keep 11 bits (4.9e-4 relative) and the script's 4-digit matrices add about
       // 1e-4: measured worst 4.1e-4.
       EXPECT_NEAR(got / expected, 1.0, 1e-3) << "elevation " << elevation << " texel " << x << ","
-                                               << y << ": " << got << " vs " << expected;
+                                             << y << ": " << got << " vs " << expected;
       worst = std::max(worst, std::abs(got / expected - 1));
       ++compared;
     }

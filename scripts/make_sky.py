@@ -32,7 +32,8 @@ half-float EXR with ZIP compression, with the parameters as string attributes.
 Needs python3-numpy and oiiotool. Run from the repository root:
     python3 scripts/make_sky.py data/scenes/showcase/sky.exr
 The shipped file was made with the defaults; tests/test_showcase_sky.cpp checks it against the
-closed form.
+closed form, and the CTest ShowcaseSky.ScriptRemakesTheShippedFile that this script still makes
+it (run where CMake's Python has numpy).
 """
 import argparse
 import math

@@ -59,6 +59,21 @@ shadelab_test(test_scene_writer LIBS shadelab_io shadelab_image SOURCES test_sce
 shadelab_test(test_cube_environment LIBS shadelab_io shadelab_image SOURCES test_cube_environment.cpp)
 # The showcase sky (scripts/make_sky.py) against Preetham et al.'s closed form.
 shadelab_test(test_showcase_sky LIBS shadelab_io PkgConfig::OIIO SOURCES test_showcase_sky.cpp)
+# The script still makes the shipped sky: baked again into the build tree and compared pixel for
+# pixel by OpenImageIO's idiff (half floats: equal where numpy computes the same). Needs numpy in
+# the interpreter CMake found (install-deps.sh's python3-numpy is Debian's python3's).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy" RESULT_VARIABLE showcase_no_numpy
+                OUTPUT_QUIET ERROR_QUIET)
+find_program(IDIFF_EXECUTABLE idiff)
+if(showcase_no_numpy EQUAL 0 AND IDIFF_EXECUTABLE)
+  set(remade_sky ${CMAKE_BINARY_DIR}/test-output/showcase/sky.exr)
+  add_test(NAME ShowcaseSky.ScriptRemakesTheShippedFile
+           COMMAND sh -c "mkdir -p \"$(dirname '${remade_sky}')\" && \"$0\" \"$1\" '${remade_sky}' && \"$2\" -q '${remade_sky}' \"$3\""
+                   ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/make_sky.py ${IDIFF_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/data/scenes/showcase/sky.exr)
+else()
+  message(STATUS "ShowcaseSky.ScriptRemakesTheShippedFile skipped: ${Python3_EXECUTABLE} lacks numpy or idiff is missing")
+endif()
 shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)
 shadelab_test(test_png_decoder LIBS shadelab_image PkgConfig::OIIO PkgConfig::PNG
               SOURCES test_png_decoder.cpp)

@@ -119,7 +119,7 @@ configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_bench.py ${CMAKE_BINARY_DIR}/b
 # its encoder pool; used by `shadelab batch` and tests/test_batch.cpp.
 shadelab_layer(batch
   SOURCES job_file.cpp job_messages.cpp job_scene.cpp worker_pool.cpp batch_progress.cpp
-          batch_runner.cpp
+          batch_runner.cpp batch_outcome.cpp
   LAYERS render io image LIBS Threads::Threads
   PRIVATE_LIBS nlohmann_json::nlohmann_json PkgConfig::OIIO)
 

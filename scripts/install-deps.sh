@@ -18,6 +18,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   # tests and window tests
   libgtest-dev xvfb xauth
+  # the batch recipes run as docs/batch.md writes them (tests/batch_recipes.py)
+  parallel
   # plots for the benchmark reports
   python3 python3-matplotlib python3-numpy
 )

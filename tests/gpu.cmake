@@ -68,6 +68,19 @@ shadelab_test(test_batch LIBS shadelab_batch shadelab_image nlohmann_json::nlohm
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_batch.cpp)
 target_compile_definitions(test_batch PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_batch shadelab)
+# What a batch says when it ends: the short stdout summary, one JSON file per shard, "nothing to do".
+shadelab_test(test_batch_outcome LIBS shadelab_batch nlohmann_json::nlohmann_json
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_batch_outcome.cpp)
+target_compile_definitions(test_batch_outcome PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_batch_outcome shadelab)
+
+# docs/batch.md's GNU parallel recipe, taken from the document and run as written on 4 shards of a
+# 12-frame batch: the shards' files equal an unsharded run's, byte for byte (~10 s).
+add_test(NAME Batch.GnuParallelRecipeRunsAsWritten
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_LIST_DIR}/batch_recipes.py parallel
+                 --exe $<TARGET_FILE:shadelab>
+                 --dir ${CMAKE_BINARY_DIR}/test-output/batch_recipe_parallel)
+set_tests_properties(Batch.GnuParallelRecipeRunsAsWritten PROPERTIES TIMEOUT 120)
 
 # -D PATH=VALUE on every command that reads scenes, and after a batch job's own overrides.
 shadelab_test(test_overrides_cli LIBS shadelab_batch shadelab_image

@@ -4,6 +4,7 @@
 // command line's -D applies after each job's own overrides and wins.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -158,7 +159,10 @@ TEST_F(Overrides, ADeviceLimitOnAValueThatDSetNamesTheD) {
   const test::CommandResult b =
       test::runShadelab("batch " + path("jobs.json") + " --progress none -D output.samples=64");
   EXPECT_EQ(b.status, 1) << b.output;
-  EXPECT_NE(b.output.find("\"error\": \"" + named), std::string::npos) << b.output;
+  // The job's error in the summary, by default beside the job file.
+  std::ifstream in(path("summary.json"));
+  const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("\"error\": \"" + named), std::string::npos) << b.output << summary;
 }
 
 // The job's own overrides first (camera, materials, size), then the command line's -D: where

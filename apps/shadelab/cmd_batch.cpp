@@ -1,12 +1,16 @@
 // shadelab batch JOBS.json: many offscreen renders from a job file, sharded across workers by a
 // deterministic slice (docs/batch.md).
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <thread>
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include "apps/shadelab/commands.h"
+#include "batch/batch_outcome.h"
 #include "batch/batch_runner.h"
 #include "batch/job_file.h"
 #include "core/atomic_file.h"
@@ -41,9 +45,41 @@ ProgressStyle progressStyle(const std::string &name) {
   return ProgressStyle::Auto;
 }
 
-// Written beside the final name and renamed, like the images.
-Result<void> writeSummary(const fs::path &path, const std::string &text) {
-  return writeFileAtomically(path, text);
+// Where the JSON summary goes: --summary FILE, "-" for standard output, else one file per shard
+// in the output folder (batch_outcome.h). Its folder is created and checked before anything
+// renders, so that a batch never renders for an hour and then cannot say what it did.
+Result<fs::path> summaryPath(const BatchCommandOptions &o, const JobFile &file, Shard shard) {
+  if (o.summary == "-") return fs::path();
+  const fs::path path =
+      !o.summary.empty()
+          ? fs::path(o.summary)
+          : defaultSummaryPath(o.out.empty() ? file.directory : fs::path(o.out), shard);
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec || ::access(folder.c_str(), W_OK) != 0)
+    return Error{fmt::format("{}: cannot write the summary: {}", path.string(),
+                             ec ? ec.message() : std::strerror(errno))};
+  return path;
+}
+
+// The JSON to its file (written beside it and renamed, like the images) or standard output, and
+// the few lines for a person on standard output. Returns the exit status.
+int reportBatch(const JobFile &file, const BatchReport &report, const fs::path &path) {
+  const std::string json = batchSummaryJson(file, report);
+  int status = report.exitStatus();
+  if (path.empty()) {
+    std::fputs(json.c_str(), stdout);
+  } else {
+    const Result<void> written = writeFileAtomically(path, json);
+    if (!written) {
+      fail(written.error().message);
+      status = std::max(status, 1);
+    }
+    std::fputs(batchOutcomeText(file, report, written ? path : fs::path()).c_str(), stdout);
+  }
+  if (!report.error.empty()) fail(report.error);
+  return status;
 }
 
 int runBatchCommand(const BatchCommandOptions &o) {
@@ -65,6 +101,8 @@ int runBatchCommand(const BatchCommandOptions &o) {
       if (!o.resume || !isCompleteOutput(item.output)) std::printf("%s\n", item.output.c_str());
     return 0;
   }
+  Result<fs::path> summary = summaryPath(o, *file, shard);
+  if (!summary) return fail(summary.error().message);
   const BatchOptions options{.encoderThreads = o.jobs,
                              .resume = o.resume,
                              .failFast = o.failFast,
@@ -76,16 +114,7 @@ int runBatchCommand(const BatchCommandOptions &o) {
                              .exposure = exposureOption(o.display),
                              .tonemap = tonemapOption(o.display),
                              .pngCompression = o.pngCompression};
-  const BatchReport report = runBatch(*file, slice, options);
-  const std::string summary = batchSummaryJson(*file, report);
-  if (o.summary.empty()) {
-    std::fputs(summary.c_str(), stdout);
-  } else if (Result<void> ok = writeSummary(o.summary, summary); !ok) {
-    fail(ok.error().message);
-    return std::max(report.exitStatus(), 1);
-  }
-  if (!report.error.empty()) fail(report.error);
-  return report.exitStatus();
+  return reportBatch(*file, runBatch(*file, slice, options), *summary);
 }
 
 void defineBatchOptions(CLI::App &cmd, BatchCommandOptions &o) {
@@ -109,7 +138,9 @@ void defineBatchOptions(CLI::App &cmd, BatchCommandOptions &o) {
   cmd.add_flag("--fail-fast", o.failFast,
                "stop at the first failing job (default: report it and go on)");
   cmd.add_option("--summary", o.summary,
-                 "write the JSON summary to this file instead of standard output");
+                 "write the JSON summary to this file, or with - to standard output instead of "
+                 "the short summary (default: summary.json in the output folder; with --shard "
+                 "I/N, summary-shard-I-of-N.json)");
   cmd.add_flag("--list", o.list,
                "print the outputs this shard would render (with --resume: those still "
                "missing) and exit");

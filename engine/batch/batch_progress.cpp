@@ -72,6 +72,7 @@ std::string BatchProgress::status() const {
 
 void BatchProgress::draw(bool force) {
   if (style_ == ProgressStyle::None || finished_) return;
+  if (total_ == 0 && done_ == 0) return; // nothing to do (or left): no "0/0 frames ... ETA -:--"
   const Clock::time_point now = Clock::now();
   if (style_ == ProgressStyle::Bar) {
     if (!force && done_ != total_ && now - lastDraw_ < std::chrono::milliseconds(100)) return;

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -335,25 +334,26 @@ void finishReport(Run &run) {
   r.seconds = secondsBetween(run.start, Clock::now());
 }
 
-// "batch: 2 of 3 jobs ok, 1 failed; 37 frames written in 3.2 s (11.4 frames/s)"
-std::string outcomeLine(const BatchReport &r) {
-  std::map<JobStatus, std::size_t> counts;
-  for (const JobReport &j : r.jobs) ++counts[j.status];
-  std::string line = fmt::format("batch: {} of {} job{} ok", counts[JobStatus::Ok], r.jobs.size(),
-                                 r.jobs.size() == 1 ? "" : "s");
-  for (JobStatus s : {JobStatus::Failed, JobStatus::Interrupted, JobStatus::NotRun})
-    if (counts[s]) line += fmt::format(", {} {}", counts[s], toString(s));
-  line += fmt::format("; {} frame{} written", r.rendered, r.rendered == 1 ? "" : "s");
-  if (r.resumed) line += fmt::format(", {} already complete", r.resumed);
-  line += fmt::format(" in {:.1f} s", r.seconds);
-  if (r.framesPerSecond > 0) line += fmt::format(" ({:.1f} frames/s)", r.framesPerSecond);
-  return line;
-}
-
 std::size_t framesToRender(const Run &run) {
   std::size_t n = 0;
   for (const JobRun &j : run.jobs) n += j.todo.size();
   return n;
+}
+
+// "batch: 120 frames to render in 2 jobs (shard 0/1), 6 already complete", or that there is
+// nothing to do (no progress line then: "0/0 frames" would say nothing).
+std::string startLine(const Run &run) {
+  const std::size_t todo = framesToRender(run);
+  const std::string shard =
+      fmt::format("shard {}/{}", run.options.shard.index, run.options.shard.count);
+  if (run.items.empty()) return fmt::format("batch: nothing to do: {} has no work items", shard);
+  if (todo == 0)
+    return fmt::format("batch: nothing to do: the {} outputs of {} are complete", run.items.size(),
+                       shard);
+  return fmt::format("batch: {} frames to render in {} job{} ({}){}", todo, run.jobs.size(),
+                     run.jobs.size() == 1 ? "" : "s", shard,
+                     run.report.resumed ? fmt::format(", {} already complete", run.report.resumed)
+                                        : "");
 }
 
 } // namespace
@@ -411,10 +411,7 @@ BatchReport runBatch(const JobFile &file, std::span<const WorkItem> items,
   run.report.shard = options.shard;
   planJobs(run);
   run.progress = std::make_unique<BatchProgress>(options.progress, stderr, framesToRender(run));
-  run.progress->message(fmt::format(
-      "batch: {} frames to render in {} job{} (shard {}/{}){}", framesToRender(run),
-      run.jobs.size(), run.jobs.size() == 1 ? "" : "s", options.shard.index, options.shard.count,
-      run.report.resumed ? fmt::format(", {} already complete", run.report.resumed) : ""));
+  run.progress->message(startLine(run));
   {
     const unsigned threads = options.encoderThreads;
     // Frames waiting: at most 2 per encoder. The encoders run at background priority: on
@@ -440,8 +437,7 @@ BatchReport runBatch(const JobFile &file, std::span<const WorkItem> items,
     pool.wait();
   }
   run.progress->finish();
-  finishReport(run);
-  run.progress->message(outcomeLine(run.report));
+  finishReport(run); // the outcome is the caller's to print (batch_outcome.h)
   return std::move(run.report);
 }
 

@@ -69,7 +69,7 @@ shadelab_test(test_batch LIBS shadelab_batch shadelab_image nlohmann_json::nlohm
 target_compile_definitions(test_batch PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_batch shadelab)
 # What a batch says when it ends: the short stdout summary, one JSON file per shard, "nothing to do".
-shadelab_test(test_batch_outcome LIBS shadelab_batch nlohmann_json::nlohmann_json
+shadelab_test(test_batch_outcome LIBS shadelab_batch nlohmann_json::nlohmann_json fmt::fmt
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_batch_outcome.cpp)
 target_compile_definitions(test_batch_outcome PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_batch_outcome shadelab)

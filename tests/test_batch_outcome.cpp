@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -26,18 +27,32 @@ TEST(BatchOutcome, TheDefaultSummaryIsNamedByShard) {
   EXPECT_EQ(defaultSummaryPath("", {0, 16}), fs::path("summary-shard-0-of-16.json"));
 }
 
-JobReport jobReport(JobStatus status, std::uint32_t frames, std::uint32_t rendered,
-                    std::uint32_t resumed) {
-  return {.status = status, .frames = frames, .rendered = rendered, .resumed = resumed};
+JobReport jobReport(std::uint32_t job, JobStatus status, std::uint32_t frames,
+                    std::uint32_t rendered, std::uint32_t resumed, std::string error = "") {
+  return {.job = job,
+          .status = status,
+          .frames = frames,
+          .rendered = rendered,
+          .resumed = resumed,
+          .error = std::move(error)};
 }
 
-TEST(BatchOutcome, TheLinesCountJobsAndFrames) {
+// A job file of `n` jobs, the second named "broken".
+JobFile jobFile(std::size_t n) {
   JobFile file;
   file.path = "jobs.json";
+  for (std::size_t i = 0; i < n; ++i)
+    file.jobs.push_back({.name = i == 1 ? "broken" : "", .fieldPath = fmt::format("jobs[{}]", i)});
+  return file;
+}
+
+TEST(BatchOutcome, TheLinesCountJobsAndFramesAndSayWhyAJobFailed) {
+  const JobFile file = jobFile(3);
   BatchReport r;
   r.shard = {2, 4};
-  r.jobs = {jobReport(JobStatus::Ok, 30, 25, 5), jobReport(JobStatus::Failed, 1, 0, 0),
-            jobReport(JobStatus::Ok, 11, 11, 0)};
+  r.jobs = {jobReport(0, JobStatus::Ok, 30, 25, 5),
+            jobReport(1, JobStatus::Failed, 1, 0, 0, "bad.json: cannot open"),
+            jobReport(2, JobStatus::Ok, 11, 11, 0)};
   r.frames = 42;
   r.rendered = 36;
   r.resumed = 5;
@@ -47,6 +62,7 @@ TEST(BatchOutcome, TheLinesCountJobsAndFrames) {
   EXPECT_EQ(batchOutcomeText(file, r, "results/summary-shard-2-of-4.json"),
             "batch: failed: jobs.json, shard 2/4\n"
             "jobs:    2 ok, 1 failed (of 3)\n"
+            "failed:  jobs[1] (broken): bad.json: cannot open\n"
             "frames:  36 written, 5 already complete, 1 not written (of 42)\n"
             "time:    1.2 s, 34.2 frames/s, first frame after 0.17 s\n"
             "summary: results/summary-shard-2-of-4.json\n");
@@ -57,11 +73,27 @@ TEST(BatchOutcome, TheLinesCountJobsAndFrames) {
   EXPECT_NE(batchOutcomeText(file, r, "").find("\nsummary: not written\n"), std::string::npos);
 }
 
+TEST(BatchOutcome, AtMostFiveFailedJobsAreListed) {
+  const JobFile file = jobFile(7);
+  BatchReport r;
+  for (std::uint32_t j = 0; j < 7; ++j)
+    r.jobs.push_back(jobReport(j, JobStatus::Failed, 1, 0, 0, fmt::format("error {}", j)));
+  r.frames = 7;
+  const std::string text = batchOutcomeText(file, r, "s.json");
+  EXPECT_NE(text.find("failed:  jobs[0]: error 0\nfailed:  jobs[1] (broken): error 1\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("failed:  jobs[4]: error 4\nfailed:  … and 2 more failed jobs (see the "
+                      "summary)\nframes:  0 written, 7 not written (of 7)\n"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("error 5"), std::string::npos) << text;
+}
+
 TEST(BatchOutcome, NothingLeftToRenderSaysSo) {
-  JobFile file;
-  file.path = "jobs.json";
+  const JobFile file = jobFile(1);
   BatchReport done;
-  done.jobs = {jobReport(JobStatus::Ok, 7, 0, 7)};
+  done.jobs = {jobReport(0, JobStatus::Ok, 7, 0, 7)};
   done.frames = done.resumed = 7;
   EXPECT_EQ(batchOutcomeText(file, done, "summary.json"),
             "batch: ok: jobs.json\n"

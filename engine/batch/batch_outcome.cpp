@@ -34,6 +34,21 @@ std::string jobsLine(const BatchReport &r) {
   return line + fmt::format(" (of {})", r.jobs.size());
 }
 
+// "failed:  jobs[1] (broken): ERROR" for the first failed jobs.
+std::string failedLines(const JobFile &file, const BatchReport &r) {
+  std::string lines;
+  std::size_t failed = 0;
+  for (const JobReport &j : r.jobs) {
+    if (j.status != JobStatus::Failed) continue;
+    if (++failed <= kMaxFailedJobLines)
+      lines += fmt::format("failed:  {}: {}\n", jobTitle(file.jobs.at(j.job)), j.error);
+  }
+  if (failed > kMaxFailedJobLines)
+    lines += fmt::format("failed:  … and {} more failed jobs (see the summary)\n",
+                         failed - kMaxFailedJobLines);
+  return lines;
+}
+
 std::string framesLine(const BatchReport &r) {
   if (r.frames == 0) return "nothing to do: this shard has no work items";
   // Nothing rendered or attempted: every output was complete before the run.
@@ -56,11 +71,16 @@ std::string timeLine(const BatchReport &r) {
 
 } // namespace
 
+std::string jobTitle(const BatchJob &job) {
+  return job.name.empty() ? job.fieldPath : fmt::format("{} ({})", job.fieldPath, job.name);
+}
+
 std::string batchOutcomeText(const JobFile &file, const BatchReport &r,
                              const fs::path &summaryPath) {
   std::string text = fmt::format("batch: {}: {}", statusWord(r), file.path.string());
   if (r.shard.count > 1) text += fmt::format(", shard {}/{}", r.shard.index, r.shard.count);
-  text += "\njobs:    " + jobsLine(r) + "\nframes:  " + framesLine(r) + "\n";
+  text += "\njobs:    " + jobsLine(r) + "\n" + failedLines(file, r);
+  text += "frames:  " + framesLine(r) + "\n";
   if (r.resumed < r.frames) text += "time:    " + timeLine(r) + "\n"; // something to do
   text += "summary: " + (summaryPath.empty() ? std::string("not written") : summaryPath.string()) +
           "\n";

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>
 
+#include "batch/batch_outcome.h"
 #include "batch/job_messages.h"
 #include "batch/job_scene.h"
 #include "batch/worker_pool.h"
@@ -176,10 +177,6 @@ struct Run {
     return signals.received() != 0 || failFastStop;
   }
 };
-
-std::string jobTitle(const BatchJob &job) {
-  return job.name.empty() ? job.fieldPath : fmt::format("{} ({})", job.fieldPath, job.name);
-}
 
 void failJob(Run &run, std::size_t slot, const std::string &error) {
   {

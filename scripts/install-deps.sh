@@ -18,8 +18,9 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   # tests and window tests
   libgtest-dev xvfb xauth
-  # the batch recipes run as docs/batch.md writes them (tests/batch_recipes.py)
-  parallel
+  # the batch recipes run as docs/batch.md writes them (tests/batch_recipes.py): GNU parallel, and
+  # a one-node Slurm cluster that scripts/test-slurm.sh starts with its own config and ports
+  parallel slurm-wlm munge
   # plots for the benchmark reports
   python3 python3-matplotlib python3-numpy
 )

@@ -31,8 +31,31 @@ tmp=$(mktemp -d /tmp/shadelab-slurm.XXXXXX)
 scratch=${2:-$tmp/work}
 pids=() # the daemons, read from their pid files
 
+# The job steps and their processes of this cluster: they carry its SLURM_CONF (slurmd passes its
+# environment to slurmstepd, sbatch the submitter's to the job), and are slurmstepd or in a job.
+cluster_processes() {
+  local environ pid
+  for environ in /proc/[0-9]*/environ; do
+    pid=${environ#/proc/}
+    pid=${pid%/environ}
+    { tr '\0' '\n' <"$environ"; } 2>/dev/null | grep -qx "SLURM_CONF=$tmp/slurm.conf" || continue
+    if [ "$(cat /proc/"$pid"/comm 2>/dev/null)" = slurmstepd ] ||
+      { tr '\0' '\n' <"$environ"; } 2>/dev/null | grep -q '^SLURM_JOB_ID='; then
+      echo "$pid"
+    fi
+  done
+}
+
 stop() {
   local status=$?
+  # Jobs first, so that their steps end while slurmd is there to see it.
+  if [ -s "$tmp/run/slurmctld.pid" ]; then
+    scancel --quiet --full --user="$(id -un)" 2>/dev/null || true
+    for _ in $(seq 50); do
+      squeue -h 2>/dev/null | grep -q . || break
+      sleep 0.2
+    done
+  fi
   for name in slurmd slurmctld munged; do
     [ -s "$tmp/run/$name.pid" ] && pids+=("$(cat "$tmp/run/$name.pid")")
   done
@@ -41,6 +64,7 @@ stop() {
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2>/dev/null || true
   done
+  for pid in $(cluster_processes); do kill -9 "$pid" 2>/dev/null || true; done
   if [ "$status" -ne 0 ] && [ "$status" -ne 77 ]; then
     for log in "$tmp"/log/*.log "$scratch"/logs/*.log; do
       [ -f "$log" ] && { echo "--- $log"; tail -n 20 "$log"; }
@@ -67,13 +91,15 @@ cpus_per_task=$(sed -n 's/^#SBATCH --cpus-per-task=\([0-9]*\).*/\1/p' <<<"$scrip
 node_cpus=$(nproc)
 [ "${cpus_per_task:-1}" -le "$node_cpus" ] || node_cpus=$cpus_per_task
 node=$(hostname -s)
+# Ports of its own, apart from a real Slurm's 6817/6818 and (by the process id) from another run.
+port=${SLURM_TEST_PORT:-$((16817 + 2 * ($$ % 1000)))}
 export SLURM_CONF="$tmp/slurm.conf"
 cat >"$SLURM_CONF" <<EOF
 ClusterName=shadelabtest
 SlurmctldHost=$node(127.0.0.1)
 SlurmUser=root
-SlurmctldPort=${SLURM_TEST_PORT:-16817}
-SlurmdPort=$((${SLURM_TEST_PORT:-16817} + 1))
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
 AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$tmp/run/munge.sock

@@ -81,6 +81,13 @@ add_test(NAME Batch.GnuParallelRecipeRunsAsWritten
                  --exe $<TARGET_FILE:shadelab>
                  --dir ${CMAKE_BINARY_DIR}/test-output/batch_recipe_parallel)
 set_tests_properties(Batch.GnuParallelRecipeRunsAsWritten PROPERTIES TIMEOUT 120)
+# docs/batch.md's CPU-only Slurm array job, as written, on a one-node cluster (slurm-wlm, munge)
+# that scripts/test-slurm.sh starts on localhost and stops (~30 s). It needs root: skipped (77)
+# without it or without Slurm.
+add_test(NAME Batch.SlurmArrayRecipeRunsAsWritten
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-slurm.sh $<TARGET_FILE:shadelab>)
+set_tests_properties(Batch.SlurmArrayRecipeRunsAsWritten PROPERTIES TIMEOUT 180
+                     SKIP_RETURN_CODE 77)
 
 # -D PATH=VALUE on every command that reads scenes, and after a batch job's own overrides.
 shadelab_test(test_overrides_cli LIBS shadelab_batch shadelab_image

@@ -4,6 +4,7 @@
 // elsewhere (a log file, a cluster job's output) plain lines at every tenth of the way and at
 // least every 10 s:
 //   batch: 37/120 frames (30%), 41.2 frames/s, ETA 2 s
+// With nothing to render (total 0, nothing done) it draws nothing: the caller says "nothing to do".
 // Thread-safe: encoder threads report finished frames, the render thread prints messages.
 #include <chrono>
 #include <cstddef>

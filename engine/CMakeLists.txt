@@ -41,7 +41,9 @@ target_include_directories(shadelab_abi INTERFACE ${PROJECT_SOURCE_DIR}/shaders/
 # writer (image/pfm.h: Debian 12's OpenImageIO reads PFM but cannot write it); every other format
 # through OpenImageIO. Image metrics (RMSE, PSNR, masks) live here too.
 shadelab_layer(image SOURCES image_io.cpp metrics.cpp pfm.cpp png_decoder.cpp png_encoder.cpp
-               LAYERS core PRIVATE_LIBS PkgConfig::OIIO PkgConfig::DEFLATE PkgConfig::PNG)
+                            provenance.cpp
+               LAYERS core PRIVATE_LIBS PkgConfig::OIIO PkgConfig::DEFLATE PkgConfig::PNG
+                                        nlohmann_json::nlohmann_json)
 # The row filters vectorise at -O3: GCC 12's -O2 ("very cheap") cost model rejects their loops.
 set_source_files_properties(image/png_encoder.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
@@ -91,9 +93,13 @@ shadelab_layer(gpu
 
 # Passes and pipelines: a scene uploaded, a frame rendered, the GPU session every command uses.
 shadelab_layer(render
-  SOURCES features.cpp gpu_scene.cpp gpu_session.cpp render_frame.cpp renderer.cpp scene_reuse.cpp
-          scene_textures.cpp
+  SOURCES features.cpp gpu_scene.cpp gpu_session.cpp output_provenance.cpp render_frame.cpp
+          renderer.cpp scene_reuse.cpp scene_textures.cpp
   LAYERS gpu shading)
+# The version that outputs record (render/output_provenance.h): on this one file, so that a new
+# version recompiles only it.
+set_source_files_properties(render/output_provenance.cpp PROPERTIES
+  COMPILE_DEFINITIONS SHADELAB_VERSION="${PROJECT_VERSION}")
 add_dependencies(shadelab_render shadelab_shaders)
 
 # ---- what the commands are made of ---------------------------------------------------------------

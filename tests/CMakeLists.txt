@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(ZLIB REQUIRED) # png_chunks.h checks CRCs with zlib's crc32
 include(GoogleTest)
 
 # shadelab_test(NAME [DISCOVER_AT_TEST_TIME] LIBS... SOURCES...) — one GoogleTest executable; each
@@ -57,7 +58,7 @@ shadelab_test(test_gltf_models LIBS shadelab_io shadelab_image SOURCES test_gltf
 shadelab_test(test_gltf_files LIBS shadelab_io shadelab_image SOURCES test_gltf_files.cpp)
 shadelab_test(test_scene_writer LIBS shadelab_io shadelab_image SOURCES test_scene_writer.cpp)
 shadelab_test(test_cube_environment LIBS shadelab_io shadelab_image SOURCES test_cube_environment.cpp)
-shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)
+shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO ZLIB::ZLIB SOURCES test_png_encoder.cpp)
 shadelab_test(test_png_decoder LIBS shadelab_image PkgConfig::OIIO PkgConfig::PNG
               SOURCES test_png_decoder.cpp)
 shadelab_test(test_image_io LIBS shadelab_image SOURCES test_image_io.cpp)

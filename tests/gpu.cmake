@@ -75,9 +75,16 @@ shadelab_test(test_overrides_cli LIBS shadelab_batch shadelab_image
 target_compile_definitions(test_overrides_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_overrides_cli shadelab shadelab_shaders)
 
+# Provenance: what render, reference and batch record in their files, read back by OpenImageIO
+# and by a chunk walk with zlib's CRC; `shadelab info FILE`.
+shadelab_test(test_provenance_cli LIBS PkgConfig::OIIO ZLIB::ZLIB nlohmann_json::nlohmann_json
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_provenance_cli.cpp)
+target_compile_definitions(test_provenance_cli PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_provenance_cli shadelab shadelab_shaders)
+
 # The viewer (shadelab view): camera maths and scripts on the CPU, then the window under X11
 # (the test starts Xvfb itself when DISPLAY is unset).
-shadelab_test(test_view LIBS shadelab_view shadelab_image SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_view.cpp)
+shadelab_test(test_view LIBS shadelab_view shadelab_image PkgConfig::OIIO ZLIB::ZLIB SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_view.cpp)
 target_compile_definitions(test_view PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
 add_dependencies(test_view shadelab)
 

@@ -18,6 +18,7 @@
 #include "core/atomic_file.h"
 #include "image/image_io.h"
 #include "image/png_encoder.h"
+#include "png_chunks.h"
 
 namespace fs = std::filesystem;
 using namespace sl;
@@ -340,4 +341,65 @@ TEST(PngEncoder, FailedWritesLeaveNoFileAndNameIt) {
   fs::remove(temporaryPathBeside(out));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1)
       << "only the read-only folder is left";
+}
+
+// Text chunks are added and nothing else changes: without them the file is, byte for byte, the
+// file encoded without text (so the pixels and every other chunk are as before); each has a
+// CRC that zlib agrees with, sits before the image data, and libpng (through OpenImageIO) reads
+// tEXt and iTXt back as written.
+TEST(PngEncoder, TextChunksAddOnlyThemselves) {
+  const TestImage t = gradient(17, 5, 3);
+  const PngPixels pixels{.bytes = t.bytes, .width = t.width, .height = t.height, .channels = 3};
+  const std::vector<PngText> text = {{"shadelab:scene", "a b.json"},
+                                     {"shadelab:camera", "na\xc3\xafve \xe2\x86\x92 UTF-8"},
+                                     {"Software", "shadelab test"}};
+  Result<std::vector<std::uint8_t>> with = encodePng(pixels, {.text = text});
+  Result<std::vector<std::uint8_t>> without = encodePng(pixels);
+  ASSERT_TRUE(with.ok() && without.ok());
+  const std::string withText(with->begin(), with->end());
+  EXPECT_EQ(test::withoutTextChunks(withText), std::string(without->begin(), without->end()));
+  const test::PngChunks chunks = test::pngChunks(withText);
+  ASSERT_TRUE(chunks.signatureOk && chunks.complete);
+  std::vector<std::string> types;
+  for (const test::PngChunk &c : chunks.chunks) {
+    EXPECT_TRUE(c.crcOk) << c.type;
+    types.push_back(c.type);
+  }
+  EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "gAMA", "sRGB", "cHRM", "tEXt", "iTXt", "tEXt",
+                                             "IDAT", "IEND"}));
+  const fs::path path = outputDir("text") / "text.png";
+  writeBytes(path, *with);
+  auto in = OIIO::ImageInput::open(path.string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  EXPECT_EQ(in->spec().get_string_attribute("shadelab:scene"), "a b.json");
+  EXPECT_EQ(in->spec().get_string_attribute("shadelab:camera"), "na\xc3\xafve \xe2\x86\x92 UTF-8");
+  EXPECT_EQ(in->spec().get_string_attribute("Software"), "shadelab test");
+  EXPECT_TRUE(decode(path).bytes == t.bytes);
+}
+
+// The specification's keyword rules (§11.3.4.2), and no NUL in the text.
+TEST(PngEncoder, BadTextKeywordsAreRefused) {
+  const TestImage t = noise(3, 2, 3);
+  const PngPixels pixels{.bytes = t.bytes, .width = t.width, .height = t.height, .channels = 3};
+  const std::string nul("a\0b", 3);
+  const std::string longest(79, 'k'), tooLong(80, 'k');
+  for (const PngText &bad : std::vector<PngText>{{"", "x"},
+                                                 {tooLong, "x"},
+                                                 {" lead", "x"},
+                                                 {"trail ", "x"},
+                                                 {"two  spaces", "x"},
+                                                 {"tab\there", "x"},
+                                                 {"del\x7f", "x"},
+                                                 {"nbsp\xa0", "x"},
+                                                 {"ok", nul}}) {
+    const std::vector<PngText> text = {bad};
+    Result<std::vector<std::uint8_t>> png = encodePng(pixels, {.text = text});
+    EXPECT_FALSE(png.ok()) << "keyword '" << bad.keyword << "' accepted";
+  }
+  for (const PngText &good : std::vector<PngText>{
+           {longest, "x"}, {"one space", ""}, {"Latin-1 \xe9", "x"}, {"k", "line 1\nline 2"}}) {
+    const std::vector<PngText> text = {good};
+    Result<std::vector<std::uint8_t>> png = encodePng(pixels, {.text = text});
+    EXPECT_TRUE(png.ok()) << "keyword '" << good.keyword << "': " << png.error().message;
+  }
 }

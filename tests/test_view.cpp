@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 
+#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -33,6 +34,7 @@
 #include "view/camera_control.h"
 #include "view/input_script.h"
 
+#include "png_chunks.h"
 #include "run_command.h"
 #include "xvfb_environment.h"
 
@@ -255,9 +257,17 @@ protected:
   fs::path dir;
 };
 
+// A PNG's bytes less its text chunks: those hold its provenance, which names the command (view,
+// render) and the camera's source; every other byte must be the same.
 std::string readFile(const fs::path &path) {
   std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  return test::withoutTextChunks(std::string(std::istreambuf_iterator<char>(in), {}));
+}
+
+// The "shadelab:KEY" attribute OpenImageIO reads from the file (image/provenance.h).
+std::string recorded(const fs::path &path, const std::string &key) {
+  auto in = OIIO::ImageInput::open(path.string());
+  return in ? in->spec().get_string_attribute("shadelab:" + key) : "(unreadable)";
 }
 
 TEST_F(View, ScreenshotAfterNFramesEqualsRender) {
@@ -271,8 +281,8 @@ TEST_F(View, ScreenshotAfterNFramesEqualsRender) {
 }
 
 // docs/viewer.md: a screenshot is exactly what `render` writes. The 8-bit files are the same bytes
-// and the float files the same floats (each method alone: Keys123… here, and every shipped scene
-// in tests/test_consistency.cpp).
+// but for their provenance (text chunks that name the command), the float files the same floats
+// (each method alone: Keys123… here, and every shipped scene in tests/test_consistency.cpp).
 TEST_F(View, UneditedScreenshotEqualsRendersFileBitForBit) {
   for (const char *shading : {""}) {
     for (const char *ext : {".png", ".exr"}) {
@@ -280,6 +290,9 @@ TEST_F(View, UneditedScreenshotEqualsRendersFileBitForBit) {
       ViewRun r = view(std::string(shading) + " --frames 1 --screenshot " + shot.string());
       ASSERT_EQ(r.status, 0) << r.output;
       const std::string expected = render(std::string("render") + ext, shading);
+      EXPECT_EQ(recorded(shot, "command"), "view");
+      EXPECT_EQ(recorded(shot, "camera"), "viewer");
+      EXPECT_EQ(recorded(shot, "size"), recorded(expected, "size"));
       if (std::string(ext) == ".png") {
         EXPECT_TRUE(readFile(shot) == readFile(expected)) << "8-bit files differ; " << shading;
         continue;

@@ -1,8 +1,12 @@
-// shadelab info: the Vulkan devices, the one shadelab would choose, and its key limits.
+// shadelab info: the Vulkan devices, the one shadelab would choose, and its key limits; or, given
+// a FILE, how shadelab made that image (its provenance, image/provenance.h).
 #include <cstdio>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/shadelab/commands.h"
 #include "gpu/context.h"
+#include "image/provenance.h"
 
 namespace sl::app {
 
@@ -15,7 +19,36 @@ std::string sampleCounts(VkSampleCountFlags flags) {
   return s;
 }
 
-int runInfo(const DeviceOptions &o) {
+struct InfoOptions {
+  std::string file; // empty: the devices
+  bool json = false;
+  DeviceOptions device;
+};
+
+// One "key: value" line per entry (--json: one object), or a line saying there are none.
+int printProvenance(const InfoOptions &o) {
+  Result<std::vector<ProvenanceEntry>> entries = readProvenance(o.file);
+  if (!entries) return fail(entries.error().message);
+  if (o.json) {
+    nlohmann::ordered_json provenance;
+    for (const ProvenanceEntry &e : *entries) provenance[e.key] = e.value;
+    const nlohmann::ordered_json j{{"file", o.file}, {"provenance", provenance}};
+    std::printf("%s\n", j.dump(2).c_str());
+  } else if (entries->empty()) {
+    std::printf("%s: no provenance recorded (not written by shadelab, or a format that holds "
+                "none: .hdr, .pfm, .bmp)\n",
+                o.file.c_str());
+  } else {
+    for (const ProvenanceEntry &e : *entries)
+      std::printf("%s: %s\n", e.key.c_str(), e.value.c_str());
+  }
+  return 0;
+}
+
+int runInfo(const InfoOptions &io) {
+  if (!io.file.empty()) return printProvenance(io);
+  if (io.json) return failUsage("info: --json: needs a FILE (the device list is text only)");
+  const DeviceOptions &o = io.device;
   Result<GpuContext> created = createContext(contextOptions(o));
   if (!created) return fail(created.error().message);
   GpuContext &c = *created;
@@ -41,8 +74,21 @@ int runInfo(const DeviceOptions &o) {
   return 0;
 }
 
+void defineInfoOptions(CLI::App &cmd, InfoOptions &o) {
+  cmd.add_option("file", o.file,
+                 "an image shadelab wrote: print how it was made, one 'key: value' line each "
+                 "(command, job, scene, overrides, shading, camera, camera_pose, size, samples, "
+                 "exposure, tonemap, device, driver, version), read from its EXR attributes, PNG "
+                 "text chunks or TIFF/JPEG description (docs/scene-format.md \"Provenance\"); "
+                 "without FILE: the Vulkan devices");
+  cmd.add_flag("--json", o.json,
+               "with FILE: one JSON object {\"file\": ..., \"provenance\": {key: value, ...} or "
+               "null}");
+  addDeviceOptions(cmd, o.device);
+}
+
 } // namespace
 
-Command infoCommand(CLI::App &cmd) { return defineCommand(cmd, addDeviceOptions, runInfo); }
+Command infoCommand(CLI::App &cmd) { return defineCommand(cmd, defineInfoOptions, runInfo); }
 
 } // namespace sl::app

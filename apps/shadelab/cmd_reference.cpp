@@ -12,6 +12,7 @@
 #include "apps/shadelab/commands.h"
 #include "image/image_io.h"
 #include "reference/exact_reference.h"
+#include "render/output_provenance.h"
 #include "shading/display.h"
 #include "io/scene_loader.h"
 
@@ -60,7 +61,15 @@ int runReference(const ReferenceOptions &o) {
               result.image.height, o.spp, result.seconds, threads);
   // 8-bit outputs get the display transform on the CPU, with the shaders' own code (display.h).
   if (!isFloatImageFormat(o.output)) applyDisplayTransform(scene.output, result.image);
-  if (Result<void> written = writeImage(o.output, result.image, o.linear); !written)
+  Provenance provenance = sceneProvenance(scene, std::nullopt);
+  provenance.command = "reference";
+  provenance.scene = o.scene;
+  provenance.overrides = o.overrides;
+  provenance.shading = "exact reference (rays cast against the analytic surfaces)";
+  provenance.camera = "scene";
+  provenance.samples = o.spp;
+  provenance.device = fmt::format("CPU ({} threads)", threads);
+  if (Result<void> written = writeImage(o.output, result.image, o.linear, provenance); !written)
     return fail(written.error().message);
   return 0;
 }

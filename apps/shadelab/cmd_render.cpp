@@ -13,6 +13,7 @@
 #include "io/scene_overrides.h"
 #include "render/features.h"
 #include "render/gpu_session.h"
+#include "render/output_provenance.h"
 #include "render/render_frame.h"
 
 namespace sl::app {
@@ -95,6 +96,20 @@ Result<void> checkDeviceLimits(const GpuContext &c, const RenderOptions &o, cons
   return {};
 }
 
+// What the output records (image/provenance.h).
+Provenance renderProvenance(const RenderOptions &o, const Scene &scene,
+                            std::optional<ShadingMethod> shading, const GpuContext &context) {
+  Provenance p = sceneProvenance(scene, shading);
+  p.command = "render";
+  p.scene = o.scene;
+  p.overrides = o.overrides;
+  p.camera = !isGltfPath(o.scene) ? "scene"
+             : o.camera >= 0      ? fmt::format("glTF camera {}", o.camera)
+                                  : "framing the model";
+  setDevice(p, context);
+  return p;
+}
+
 int runRender(const RenderOptions &o) {
   Result<Scene> loaded = loadSceneOrModel(
       o.scene, o.camera >= 0 ? std::optional<std::uint32_t>(o.camera) : std::nullopt,
@@ -124,10 +139,11 @@ int runRender(const RenderOptions &o) {
   const FrameTiming first = renderFrame(s.renderer, s.scene, scene, s.target, frameOptions);
   if (o.frames > 0) timeFrames(s, o, scene, frameOptions, first);
   if (o.explain) explain(s.renderer, deriveFeatures(scene, *shading));
+  const Provenance provenance = renderProvenance(o, scene, *shading, s.context);
   const Result<void> written =
-      floatOutput
-          ? writeImage(o.output, readbackImage(s.target))
-          : writeImage8(o.output, scene.output.width, scene.output.height, readbackBytes(s.target));
+      floatOutput ? writeImage(o.output, readbackImage(s.target), false, provenance)
+                  : writeImage8(o.output, scene.output.width, scene.output.height,
+                                readbackBytes(s.target), -1, provenance);
   if (!written) return fail(written.error().message);
   return unlessValidationFailed(validationMessages(s));
 }

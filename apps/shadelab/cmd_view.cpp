@@ -81,6 +81,7 @@ int runView(const ViewCliOptions &o) {
   v.screenshot = o.screenshot;
   v.device = o.device.device;
   v.validation = o.device.validation;
+  v.provenance = {.command = "view", .scene = o.scene, .overrides = o.overrides};
   if (Result<void> ok = chooseShaderSource(o, v); !ok) return fail(ok.error().message);
   Result<ViewerSummary> summary = runViewer(v);
   if (!summary) return fail(summary.error().message);

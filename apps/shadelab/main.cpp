@@ -18,7 +18,10 @@ struct CommandEntry {
 
 const CommandEntry kCommands[] = {
     {"render", "render a scene offscreen and write an image", sl::app::renderCommand},
-    {"info", "list the Vulkan devices and the chosen one's limits", sl::app::infoCommand},
+    {"info",
+     "list the Vulkan devices and the chosen one's limits; `info FILE`: how shadelab made that "
+     "image (scene, shading, camera, size, samples, exposure, tonemap, version, device)",
+     sl::app::infoCommand},
     {"reference",
      "render the exact CPU reference image: rays cast in double precision against the analytic "
      "surfaces (no tessellation, no GPU)",

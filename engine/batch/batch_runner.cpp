@@ -22,6 +22,7 @@
 #include "image/image_io.h"
 #include "image/png_decoder.h"
 #include "render/gpu_session.h"
+#include "render/output_provenance.h"
 #include "render/render_frame.h"
 #include "render/scene_reuse.h"
 
@@ -119,10 +120,11 @@ struct FramePixels {
   std::uint32_t width, height;
   ImageF linear;                   // Float32 targets
   std::vector<std::uint8_t> rgba8; // 8-bit targets: the texels as stored (sRGB or linear)
+  Provenance provenance;           // what the file records
 };
 
-FramePixels copyPixels(const OffscreenTarget &t) {
-  FramePixels p{t.format, t.extent.width, t.extent.height, {}, {}};
+FramePixels copyPixels(const OffscreenTarget &t, Provenance provenance) {
+  FramePixels p{t.format, t.extent.width, t.extent.height, {}, {}, std::move(provenance)};
   if (t.format == ColorFormat::Float32) {
     p.linear = readbackImage(t);
   } else {
@@ -134,8 +136,8 @@ FramePixels copyPixels(const OffscreenTarget &t) {
 }
 
 Result<void> writeFrame(const fs::path &path, const FramePixels &p, int pngCompression) {
-  if (p.format == ColorFormat::Float32) return writeImage(path, p.linear);
-  return writeImage8(path, p.width, p.height, p.rgba8, pngCompression);
+  if (p.format == ColorFormat::Float32) return writeImage(path, p.linear, false, p.provenance);
+  return writeImage8(path, p.width, p.height, p.rgba8, pngCompression, p.provenance);
 }
 
 // ---- the run -----------------------------------------------------------------------------------
@@ -232,6 +234,34 @@ Result<void> prepareOutputs(const Run &run, const JobRun &job) {
   return {};
 }
 
+// The job's part of its outputs' provenance: its scene as prepared, every shading it renders.
+Provenance jobProvenance(const Run &run, const BatchJob &spec, const Scene &scene) {
+  Provenance p = sceneProvenance(scene, spec.shadings.front());
+  for (std::size_t i = 1; i < spec.shadings.size(); ++i)
+    p.shading += ", " + sceneProvenance(scene, spec.shadings[i]).shading;
+  p.command = "batch";
+  p.job = fmt::format("{}: {}", run.file.path.string(), jobTitle(spec));
+  p.scene = spec.scene.string();
+  p.overrides = run.options.overrides;
+  p.cameraPose.clear(); // each frame's own
+  setDevice(p, run.gpu.session.context);
+  return p;
+}
+
+// One frame's: the job's, with this frame's method and camera.
+Provenance frameProvenance(const JobReport &report, const BatchJob &spec, const Scene &scene,
+                           const WorkItem &item) {
+  Provenance p = report.provenance;
+  p.shading = sceneProvenance(scene, item.shading).shading;
+  p.camera = spec.turntable
+                 ? fmt::format("turntable frame {} (0 to {})", item.frame, spec.frames - 1)
+             : !spec.cameraPath.empty()
+                 ? fmt::format("camera path frame {} (0 to {})", item.frame, spec.frames - 1)
+                 : "scene";
+  p.cameraPose = cameraPose(scene.camera);
+  return p;
+}
+
 // Renders one job's remaining items; an error fails the job.
 Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   JobRun &job = run.jobs[slot];
@@ -269,13 +299,18 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   }
 
   Scene &scene = useJobScene(run.gpu, std::move(js.scene)); // once for all its frames
+  {
+    std::lock_guard lock(run.mutex);
+    run.report.jobs[slot].provenance = jobProvenance(run, spec, scene);
+  }
   for (std::size_t i : job.todo) {
     if (run.stopRequested()) break;
     const WorkItem &item = run.items[i];
     useTarget(gpu, extent, targetFormat(item.output, spec.linear), samples);
     scene.camera = js.cameras[item.frame];
     renderFrame(gpu.renderer, gpu.scene, scene, gpu.target, FrameOptions{.shading = item.shading});
-    auto pixels = std::make_shared<FramePixels>(copyPixels(gpu.target));
+    auto pixels = std::make_shared<FramePixels>(
+        copyPixels(gpu.target, frameProvenance(run.report.jobs[slot], spec, scene, item)));
     pool.submit([&run, slot, i, pixels] { finishFrame(run, slot, i, *pixels); });
   }
   return {};
@@ -445,6 +480,17 @@ BatchReport runBatch(const JobFile &file, std::span<const WorkItem> items,
   return std::move(run.report);
 }
 
+namespace {
+
+// A job's provenance entries as an object (keys as in the files, less the prefix); null if none.
+nlohmann::ordered_json provenanceJson(const Provenance &p) {
+  nlohmann::ordered_json j;
+  for (const ProvenanceEntry &e : provenanceEntries(p)) j[e.key] = e.value;
+  return j;
+}
+
+} // namespace
+
 std::string batchSummaryJson(const JobFile &file, const BatchReport &r) {
   using Json = nlohmann::ordered_json;
   auto orNull = [](const std::string &s) { return s.empty() ? Json() : Json(s); };
@@ -460,6 +506,7 @@ std::string batchSummaryJson(const JobFile &file, const BatchReport &r) {
                     {"rendered", j.rendered},
                     {"resumed", j.resumed},
                     {"outputs", j.outputs},
+                    {"provenance", provenanceJson(j.provenance)},
                     {"error", orNull(j.error)}});
   }
   const Json summary{

@@ -24,6 +24,7 @@
 #include "batch/batch_progress.h"
 #include "batch/job_file.h"
 #include "gpu/context.h"
+#include "image/provenance.h"
 
 namespace sl {
 
@@ -56,6 +57,9 @@ struct JobReport {
   std::uint32_t resumed = 0;        // skipped: already complete (--resume)
   std::vector<std::string> outputs; // its complete outputs, in work-item order
   std::string error;                // the first error; empty when none
+  // What its outputs record (image/provenance.h) but the camera, which each frame adds; empty
+  // until the job's scene is ready to render.
+  Provenance provenance;
 };
 
 struct BatchReport {

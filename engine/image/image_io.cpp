@@ -28,16 +28,31 @@ std::string lowerExtension(const fs::path &p) {
   return e;
 }
 
+// The provenance as OpenImageIO attributes: "shadelab:KEY" strings, which OpenEXR keeps (as
+// attributes of its own naming) and TIFF and JPEG drop, so for those the same entries go into the
+// standard ImageDescription, as JSON; and Software, which every format with metadata keeps.
+void addProvenance(OIIO::ImageSpec &spec, const fs::path &path, const Provenance &provenance) {
+  const std::vector<ProvenanceEntry> entries = provenanceEntries(provenance);
+  if (entries.empty()) return;
+  for (const ProvenanceEntry &e : entries)
+    spec.attribute(std::string(kProvenancePrefix) + e.key, e.value);
+  if (lowerExtension(path) != ".exr")
+    spec.attribute("ImageDescription", provenanceDescription(entries));
+  if (!provenance.version.empty()) spec.attribute("Software", "shadelab " + provenance.version);
+}
+
 // Writes `pixels` (channels × width × height of `type`) through OpenImageIO to a temporary file in
 // the format that `path`'s extension names, then renames it over `path`.
 Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                         int channels, OIIO::TypeDesc type, const void *pixels, bool srgb) {
+                         int channels, OIIO::TypeDesc type, const void *pixels, bool srgb,
+                         const Provenance &provenance) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) return Error{fmt::format("{}: no image format for this extension", path.string())};
   OIIO::ImageSpec spec(int(width), int(height), channels, type);
   if (srgb) spec.attribute("oiio:ColorSpace", "sRGB");
   if (type == OIIO::TypeDesc::FLOAT && channels == 4) spec.alpha_channel = 3;
+  addProvenance(spec, path, provenance);
   const fs::path tmp = temporaryPathBeside(path);
   // OpenImageIO's messages name the temporary file: libraryReason drops it (path is named).
   if (!out->open(tmp.string(), spec))
@@ -66,15 +81,25 @@ Result<void> writeAtomic(const fs::path &path, std::uint32_t width, std::uint32_
 // `bytes` is tightly packed RGB, or RGBA when `fromRgba` (the alpha is not written).
 Result<void> writePngAtomic(const fs::path &path, std::uint32_t width, std::uint32_t height,
                             std::span<const std::uint8_t> bytes, bool srgb, int pngCompression,
-                            bool fromRgba = false) {
+                            const Provenance &provenance, bool fromRgba = false) {
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
   const PngPixels pixels{.bytes = bytes,
                          .width = width,
                          .height = height,
                          .channels = fromRgba ? 4 : 3,
                          .dropAlpha = fromRgba};
+  // "shadelab:KEY" chunks, then Software (a keyword the PNG specification defines).
+  const std::vector<ProvenanceEntry> entries = provenanceEntries(provenance);
+  std::vector<std::string> keywords;
+  for (const ProvenanceEntry &e : entries)
+    keywords.push_back(std::string(kProvenancePrefix) + e.key);
+  const std::string software = "shadelab " + provenance.version;
+  std::vector<PngText> text;
+  for (std::size_t i = 0; i < entries.size(); ++i) text.push_back({keywords[i], entries[i].value});
+  if (!provenance.version.empty()) text.push_back({"Software", software});
   const PngOptions options{.level = pngCompression,
-                           .colorSpace = srgb ? PngColorSpace::Srgb : PngColorSpace::Untagged};
+                           .colorSpace = srgb ? PngColorSpace::Srgb : PngColorSpace::Untagged,
+                           .text = text};
   Result<std::vector<std::uint8_t>> png = encodePng(pixels, options);
   if (!png) return Error{fmt::format("{}: cannot write: {}", path.string(), png.error().message)};
   return writeFileAtomically(
@@ -83,10 +108,11 @@ Result<void> writePngAtomic(const fs::path &path, std::uint32_t width, std::uint
 
 // Tightly packed 8-bit RGB -> `path`: PNG through our encoder, other formats through OpenImageIO.
 Result<void> writeRgb8(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                       std::span<const std::uint8_t> rgb, bool srgb, int pngCompression) {
+                       std::span<const std::uint8_t> rgb, bool srgb, int pngCompression,
+                       const Provenance &provenance) {
   if (lowerExtension(path) == ".png")
-    return writePngAtomic(path, width, height, rgb, srgb, pngCompression);
-  return writeAtomic(path, width, height, 3, OIIO::TypeDesc::UINT8, rgb.data(), srgb);
+    return writePngAtomic(path, width, height, rgb, srgb, pngCompression, provenance);
+  return writeAtomic(path, width, height, 3, OIIO::TypeDesc::UINT8, rgb.data(), srgb, provenance);
 }
 
 // `channels` float samples per pixel -> RGBA, sRGB-decoded when `decode` (alpha never); grey
@@ -160,18 +186,20 @@ void warnIfCoverageDropped(const fs::path &path, const ImageF &image) {
 }
 
 // Linear float RGB(A) -> .exr (RGBA), .hdr (RGB through OpenImageIO) or .pfm (RGB, image/pfm.h).
-Result<void> writeFloatImage(const fs::path &path, const ImageF &image) {
+Result<void> writeFloatImage(const fs::path &path, const ImageF &image,
+                             const Provenance &provenance) {
   const std::string ext = lowerExtension(path);
   if (ext == ".exr")
     return writeAtomic(path, image.width, image.height, 4, OIIO::TypeDesc::FLOAT,
-                       image.pixels.data(), false);
+                       image.pixels.data(), false, provenance);
   if (Result<void> ok = checkOutputPath(path); !ok) return ok;
   warnIfCoverageDropped(path, image);
   if (ext == ".pfm") return writeFileAtomically(path, encodePfm(image));
   std::vector<float> rgb(image.pixels.size() * 3);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = image.pixels[i][c];
-  return writeAtomic(path, image.width, image.height, 3, OIIO::TypeDesc::FLOAT, rgb.data(), false);
+  return writeAtomic(path, image.width, image.height, 3, OIIO::TypeDesc::FLOAT, rgb.data(), false,
+                     provenance);
 }
 
 } // namespace
@@ -198,8 +226,9 @@ Result<void> checkOutputPath(const fs::path &path) {
   return {};
 }
 
-Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) {
-  if (isFloatImageFormat(path)) return writeFloatImage(path, image);
+Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear,
+                        const Provenance &provenance) {
+  if (isFloatImageFormat(path)) return writeFloatImage(path, image, provenance);
   std::vector<std::uint8_t> rgb(image.pixels.size() * 3);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
@@ -207,7 +236,7 @@ Result<void> writeImage(const fs::path &path, const ImageF &image, bool linear) 
       const float e = linear ? (std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f)) : linearToSrgb(v);
       rgb[3 * i + c] = std::uint8_t(std::lround(e * 255.0f));
     }
-  return writeRgb8(path, image.width, image.height, rgb, !linear, -1);
+  return writeRgb8(path, image.width, image.height, rgb, !linear, -1, provenance);
 }
 
 void rgbaToRgb8(const std::uint8_t *rgba, std::size_t pixels, std::uint8_t *rgb) {
@@ -219,23 +248,25 @@ void rgbaToRgb8(const std::uint8_t *rgba, std::size_t pixels, std::uint8_t *rgb)
 }
 
 Result<void> writeImage8(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                         const std::vector<std::uint8_t> &rgba, int pngCompression) {
+                         const std::vector<std::uint8_t> &rgba, int pngCompression,
+                         const Provenance &provenance) {
   if (rgba.size() != std::size_t(width) * height * 4)
     return Error{fmt::format("{}: {} bytes of RGBA for a {}x{} image", path.string(), rgba.size(),
                              width, height)};
   if (lowerExtension(path) == ".png") // the encoder drops the alpha row by row: no RGB copy
-    return writePngAtomic(path, width, height, rgba, true, pngCompression, true);
+    return writePngAtomic(path, width, height, rgba, true, pngCompression, provenance, true);
   std::vector<std::uint8_t> rgb(std::size_t(width) * height * 3);
   rgbaToRgb8(rgba.data(), std::size_t(width) * height, rgb.data());
-  return writeImageRgb8(path, width, height, rgb, pngCompression);
+  return writeImageRgb8(path, width, height, rgb, pngCompression, provenance);
 }
 
 Result<void> writeImageRgb8(const fs::path &path, std::uint32_t width, std::uint32_t height,
-                            std::span<const std::uint8_t> rgb, int pngCompression) {
+                            std::span<const std::uint8_t> rgb, int pngCompression,
+                            const Provenance &provenance) {
   if (rgb.size() != std::size_t(width) * height * 3)
     return Error{fmt::format("{}: {} bytes of RGB for a {}x{} image", path.string(), rgb.size(),
                              width, height)};
-  return writeRgb8(path, width, height, rgb, true, pngCompression);
+  return writeRgb8(path, width, height, rgb, true, pngCompression, provenance);
 }
 
 Result<ImageF> readImage(const fs::path &path, bool linear) {

@@ -9,6 +9,8 @@
 // Writing .pfm or .hdr drops alpha (coverage), with one warning through core/log.h when there was
 // coverage to lose (some pixel's alpha is not 1). Other formats (.png, .jpg, .tif, .bmp, ...) are
 // 8-bit RGB, sRGB-encoded unless `linear`.
+// Each writer takes the image's provenance (image/provenance.h, which says where each format keeps
+// it); a default Provenance records nothing.
 // Writes are atomic: a temporary file beside the output, renamed when complete, so a failure
 // never leaves a partial or half-written file.
 #include <cstdint>
@@ -20,6 +22,7 @@
 #include "core/result.h"
 #include "core/float_image.h"
 #include "core/srgb.h"
+#include "image/provenance.h"
 
 namespace sl {
 
@@ -30,8 +33,8 @@ bool isFloatImageFormat(const std::filesystem::path &path);
 Result<void> checkOutputPath(const std::filesystem::path &path);
 
 // Linear float image -> file. 8-bit formats are clamped to [0,1] and sRGB-encoded unless linear.
-Result<void> writeImage(const std::filesystem::path &path, const ImageF &image,
-                        bool linear = false);
+Result<void> writeImage(const std::filesystem::path &path, const ImageF &image, bool linear = false,
+                        const Provenance &provenance = {});
 
 // Already-encoded 8-bit RGBA texels (e.g. read back from an RGBA8 sRGB target) -> 8-bit file (RGB).
 // pngCompression: zlib-style level 0 (stored, fastest) … 9 for PNG outputs; −1 = the default (6).
@@ -40,14 +43,14 @@ Result<void> writeImage(const std::filesystem::path &path, const ImageF &image,
 // them; other formats go through OpenImageIO and ignore the level.
 Result<void> writeImage8(const std::filesystem::path &path, std::uint32_t width,
                          std::uint32_t height, const std::vector<std::uint8_t> &rgba,
-                         int pngCompression = -1);
+                         int pngCompression = -1, const Provenance &provenance = {});
 
 // The same for tightly packed 8-bit RGB texels (width × height × 3 bytes, rows top to bottom),
 // written as they are: for a caller that has already dropped alpha (the batch converts straight
 // from the readback buffer, saving a copy of the frame).
 Result<void> writeImageRgb8(const std::filesystem::path &path, std::uint32_t width,
                             std::uint32_t height, std::span<const std::uint8_t> rgb,
-                            int pngCompression = -1);
+                            int pngCompression = -1, const Provenance &provenance = {});
 
 // Drops alpha: `pixels` RGBA texels -> tightly packed RGB (rgb.size() == 3 × pixels).
 void rgbaToRgb8(const std::uint8_t *rgba, std::size_t pixels, std::uint8_t *rgb);

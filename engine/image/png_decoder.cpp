@@ -120,6 +120,22 @@ Result<PngHeader> readPngHeader(std::span<const std::uint8_t> bytes) {
   return header;
 }
 
+Result<std::vector<PngTextChunk>> readPngText(std::span<const std::uint8_t> bytes) {
+  Reader r(bytes);
+  PngHeader header;
+  if (!readInfo(r, header)) return failure(r);
+  png_textp text = nullptr;
+  const int count = png_get_text(r.png, r.info, &text, nullptr);
+  std::vector<PngTextChunk> chunks;
+  for (int i = 0; i < count; ++i) {
+    const std::size_t length = text[i].compression >= PNG_ITXT_COMPRESSION_NONE
+                                   ? text[i].itxt_length
+                                   : text[i].text_length;
+    chunks.push_back({text[i].key, std::string(text[i].text ? text[i].text : "", length)});
+  }
+  return chunks;
+}
+
 Result<PngImage> decodePng(std::span<const std::uint8_t> bytes, const PngHeaderCheck &check) {
   Reader r(bytes);
   PngImage image;

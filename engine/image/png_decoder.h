@@ -20,6 +20,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/result.h"
@@ -55,6 +56,17 @@ Result<PngHeader> readPngHeader(std::span<const std::uint8_t> bytes);
 // Called with the header before any pixel memory is allocated; an error refuses the image (a size
 // limit) and decodePng returns that error as it is.
 using PngHeaderCheck = std::function<Result<void>(const PngHeader &)>;
+
+// A text chunk (tEXt, zTXt or iTXt): keyword and text as stored (Latin-1 for tEXt and zTXt,
+// UTF-8 for iTXt).
+struct PngTextChunk {
+  std::string keyword;
+  std::string text;
+};
+
+// The text chunks before the first IDAT (where shadelab writes its own, image/provenance.h), in
+// file order; the pixels are not decoded. Errors as readPngHeader's.
+Result<std::vector<PngTextChunk>> readPngText(std::span<const std::uint8_t> bytes);
 
 Result<PngImage> decodePng(std::span<const std::uint8_t> bytes, const PngHeaderCheck &check = {});
 

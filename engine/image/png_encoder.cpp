@@ -169,6 +169,41 @@ void putSrgbChunks(std::vector<Byte> &out) {
   putChunk32s(out, "cHRM", {31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000});
 }
 
+// PNG §11.3.4.2: 1-79 printable Latin-1 bytes, spaces only single and inside.
+Result<void> checkKeyword(std::string_view k) {
+  const auto printable = [](unsigned char c) { return (c >= 32 && c <= 126) || c >= 161; };
+  if (k.empty() || k.size() > 79)
+    return Error{fmt::format("text keyword '{}': must be 1 to 79 bytes, not {}", k, k.size())};
+  if (!std::all_of(k.begin(), k.end(), printable))
+    return Error{fmt::format("text keyword '{}': only printable Latin-1 characters", k)};
+  if (k.front() == ' ' || k.back() == ' ' || k.find("  ") != std::string_view::npos)
+    return Error{fmt::format("text keyword '{}': no leading, trailing or double spaces", k)};
+  return {};
+}
+
+Result<void> checkText(std::span<const PngText> text) {
+  for (const PngText &t : text) {
+    if (Result<void> ok = checkKeyword(t.keyword); !ok) return ok;
+    if (t.text.find('\0') != std::string_view::npos)
+      return Error{fmt::format("text '{}': holds a NUL byte", t.keyword)};
+    if (t.keyword.size() + t.text.size() + 5 > kMaxChunkLength)
+      return Error{fmt::format("text '{}': longer than a chunk holds", t.keyword)};
+  }
+  return {};
+}
+
+// tEXt: keyword, NUL, Latin-1 text. iTXt: keyword, NUL, compression flag 0 and method 0, an empty
+// language tag and translated keyword (each NUL-ended), UTF-8 text.
+void putText(std::vector<Byte> &out, const PngText &t) {
+  const bool ascii = std::all_of(t.text.begin(), t.text.end(),
+                                 [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+  std::vector<Byte> data(t.keyword.begin(), t.keyword.end());
+  data.push_back(0);
+  if (!ascii) data.insert(data.end(), {0, 0, 0, 0});
+  data.insert(data.end(), t.text.begin(), t.text.end());
+  putChunk(out, ascii ? "tEXt" : "iTXt", data.data(), data.size());
+}
+
 int clampLevel(int zlibLevel) { return zlibLevel < 0 ? 6 : std::min(zlibLevel, 9); }
 
 Result<void> checkPixels(const PngPixels &p, std::size_t rowBytes, std::size_t stride) {
@@ -282,6 +317,7 @@ Result<std::vector<std::uint8_t>> encodePng(const PngPixels &pixels, const PngOp
       std::size_t(pixels.width) * std::size_t(std::max(pixels.channels, 0));
   const std::size_t stride = pixels.rowStride != 0 ? pixels.rowStride : givenRowBytes;
   if (Result<void> ok = checkPixels(pixels, givenRowBytes, stride); !ok) return ok.error();
+  if (Result<void> ok = checkText(options.text); !ok) return ok.error();
   if (pixels.dropAlpha && pixels.channels != 4)
     return Error{fmt::format("dropping alpha needs 4 channels, not {}", pixels.channels)};
   const int channels = pixels.dropAlpha ? 3 : pixels.channels; // as written
@@ -302,11 +338,14 @@ Result<std::vector<std::uint8_t>> encodePng(const PngPixels &pixels, const PngOp
 
   std::vector<Byte> png;
   const std::size_t idatChunks = compressed / kMaxChunkLength + 1;
-  png.reserve(8 + 25 + 3 * 12 + 4 + 1 + 32 + 12 * idatChunks + compressed + 12);
+  std::size_t textBytes = 0;
+  for (const PngText &t : options.text) textBytes += 12 + t.keyword.size() + 5 + t.text.size();
+  png.reserve(8 + 25 + 3 * 12 + 4 + 1 + 32 + textBytes + 12 * idatChunks + compressed + 12);
   const Byte signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   png.insert(png.end(), signature, signature + 8);
   putHeader(png, pixels.width, pixels.height, channels);
   if (options.colorSpace == PngColorSpace::Srgb) putSrgbChunks(png);
+  for (const PngText &t : options.text) putText(png, t);
   // One zlib stream, split only where a chunk would pass PNG's 2^31 - 1 byte limit.
   for (std::size_t at = 0; at < compressed; at += kMaxChunkLength)
     putChunk(png, "IDAT", s.compressed.data() + at, std::min(kMaxChunkLength, compressed - at));

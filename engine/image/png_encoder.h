@@ -49,14 +49,26 @@ struct PngPixels {
   bool dropAlpha = false;
 };
 
+// A text chunk, written before the image data (where readers that stop at the pixels see it):
+// tEXt when the text is ASCII, else iTXt, uncompressed, with the text as UTF-8 (tEXt is Latin-1,
+// so UTF-8 there would read back as other characters). The keyword follows the PNG
+// specification (§11.3.4.2): 1 to 79 bytes of printable Latin-1 (32-126, 161-255), no leading,
+// trailing or consecutive spaces. Neither may hold a NUL byte, the chunks' separator.
+struct PngText {
+  std::string_view keyword;
+  std::string_view text;
+};
+
 struct PngOptions {
   int level = -1; // zlib-style: -1 (any negative) = 6, 0 = stored, 1..9; above 9 = 9
   PngColorSpace colorSpace = PngColorSpace::Srgb;
   PngFilter filter = PngFilter::ByLevel;
+  std::span<const PngText> text; // in this order; the caller keeps the strings alive
 };
 
 // Fails (one line, no file name: the caller adds it) when the size is 0 or above PNG's 2^31 - 1,
-// channels is not 3 or 4, the stride is shorter than a row or `bytes` is too short for the image.
+// channels is not 3 or 4, the stride is shorter than a row or `bytes` is too short for the image,
+// or a text chunk's keyword or text breaks PngText's rules.
 Result<std::vector<std::uint8_t>> encodePng(const PngPixels &pixels,
                                             const PngOptions &options = {});
 

@@ -70,6 +70,7 @@ void installCallbacks(Viewer &v) {
 void initState(ViewerState &s, const ViewerOptions &o) {
   s.scene = o.scene;
   s.initialCamera = o.scene.camera;
+  s.provenance = o.provenance;
   s.lightOn.assign(o.scene.lights.size(), 1);
   s.shininessEdited.assign(o.scene.materials.size(), 0);
   s.shading = o.shading;

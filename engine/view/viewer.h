@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "image/provenance.h"
 #include "scene/scene.h"
 #include "view/input_script.h"
 
@@ -28,6 +29,9 @@ struct ViewerOptions {
   std::vector<ScriptEvent> script;  // replayed first, one frame per event step
   std::string device;               // selector, as --device
   bool validation = false;
+  // What screenshots record of how the view was started (image/provenance.h): the command, the
+  // scene file as named and the -D overrides; the frame adds the rest when it is written.
+  Provenance provenance;
   // Shader hot reload (view/shader_reload.h): the shader source folder to watch, or empty for
   // none, and then the panel's line saying why.
   std::filesystem::path shaderSource;

@@ -11,6 +11,7 @@
 #include "gpu/vk_check.h"
 #include "image/image_io.h"
 #include "render/features.h"
+#include "render/output_provenance.h"
 #include "render/render_frame.h"
 
 namespace sl {
@@ -76,6 +77,22 @@ void reportPipelineRecreation(ViewerFrame &f, PanelState &panel) {
 
 // ---- Screenshots: the offscreen image, never the panel ----
 
+// What a screenshot of `extent` records: how the view was started (ViewerState::provenance), the
+// scene and camera as they are now, the device.
+Provenance screenshotProvenance(const ViewerFrame &f, const ViewerState &s, const Scene &scene,
+                                VkExtent2D extent) {
+  Provenance p = sceneProvenance(scene, s.shading);
+  p.command = s.provenance.command;
+  p.scene = s.provenance.scene;
+  p.overrides = s.provenance.overrides;
+  p.camera = "viewer";
+  p.width = extent.width;
+  p.height = extent.height;
+  p.samples = samples(f);
+  setDevice(p, f.gpu.context);
+  return p;
+}
+
 // The split view as one image: the three methods' renders side by side, each as `render
 // --shading M --size (W/3)xH` would draw it.
 Result<void> writeSplitScreenshot(ViewerFrame &f, const ViewerState &s, const Scene &scene,
@@ -83,6 +100,8 @@ Result<void> writeSplitScreenshot(ViewerFrame &f, const ViewerState &s, const Sc
   ensureSplitTargets(f);
   const VkExtent2D third = f.split.thirds[0].extent;
   const std::uint32_t width = 3 * third.width, height = third.height;
+  Provenance provenance = screenshotProvenance(f, s, scene, {width, height});
+  provenance.shading = "flat | gouraud | phong (split view, left to right)";
   if (isFloatImageFormat(path)) {
     ImageF image = makeImage(width, height, glm::vec4(0.0f));
     OffscreenTarget t =
@@ -96,7 +115,7 @@ Result<void> writeSplitScreenshot(ViewerFrame &f, const ViewerState &s, const Sc
           image.at(i * third.width + x, y) = part.at(x, y);
     }
     destroyOffscreenTarget(f.gpu.context, t);
-    return writeImage(path, image);
+    return writeImage(path, image, false, provenance);
   }
   std::vector<std::uint8_t> bytes(std::size_t(width) * height * 4);
   for (std::uint32_t i = 0; i < 3; ++i) {
@@ -108,7 +127,7 @@ Result<void> writeSplitScreenshot(ViewerFrame &f, const ViewerState &s, const Sc
       std::copy_n(part.begin() + std::ptrdiff_t(y) * third.width * 4, third.width * 4,
                   bytes.begin() + (std::ptrdiff_t(y) * width + i * third.width) * 4);
   }
-  return writeImage8(path, width, height, bytes);
+  return writeImage8(path, width, height, bytes, -1, provenance);
 }
 
 // The offscreen image of the scene as it is now (8-bit formats: the viewer's own sRGB target;
@@ -119,17 +138,19 @@ Result<void> writeScreenshot(ViewerFrame &f, const ViewerState &s, const Scene &
   if (s.split) return writeSplitScreenshot(f, s, scene, path);
   const FrameOptions options = viewFrameOptions(s, s.shading, true);
   OffscreenTarget &target = f.gpu.target;
+  const Provenance provenance = screenshotProvenance(f, s, scene, target.extent);
   if (isFloatImageFormat(path)) {
     OffscreenTarget t =
         createOffscreenTarget(f.gpu.context, target.extent, ColorFormat::Float32, samples(f));
     renderFrame(f.gpu.renderer, f.gpu.scene, scene, t, options);
-    Result<void> written = writeImage(path, readbackImage(t));
+    Result<void> written = writeImage(path, readbackImage(t), false, provenance);
     destroyOffscreenTarget(f.gpu.context, t);
     return written;
   }
   renderFrame(f.gpu.renderer, f.gpu.scene, scene, target, options);
   f.targetInTransferSrc = true;
-  return writeImage8(path, target.extent.width, target.extent.height, readbackBytes(target));
+  return writeImage8(path, target.extent.width, target.extent.height, readbackBytes(target), -1,
+                     provenance);
 }
 
 void writePendingScreenshots(ViewerFrame &f, ViewerState &s, const Scene &scene) {

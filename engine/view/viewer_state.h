@@ -13,6 +13,7 @@
 #include <vulkan/vulkan.h>
 
 #include "core/result.h"
+#include "image/provenance.h"
 #include "render/render_frame.h"
 #include "scene/scene.h"
 #include "view/camera_control.h"
@@ -36,6 +37,7 @@ struct ViewerState {
   PanelState panel;                     // points into this state: a state does not move
   std::vector<std::filesystem::path> pendingScreenshots; // written after the next render
   std::uint32_t screenshotCounter = 0;                   // P's SCENE-view-N.png
+  Provenance provenance; // ViewerOptions::provenance: what screenshots add the frame's part to
   // A --script or --frames run: frames step kScriptFrameSeconds, and a save or screenshot that
   // fails (or a script wait) ends the run with `failure` as its error.
   bool scripted = false;

@@ -217,6 +217,21 @@ TEST_F(Provenance, InfoSaysWhenThereIsNone) {
   EXPECT_TRUE(nlohmann::json::parse(json.output).at("provenance").is_null()) << json.output;
 }
 
+// A glTF model's camera: the one --camera picked, or the framing camera without it.
+TEST_F(Provenance, GltfRenderRecordsWhichCamera) {
+  const fs::path cameras = fs::path(SHADELAB_TEST_DATA_DIR) / "gltf/assimp/cameras/Cameras.gltf";
+  if (!fs::exists(cameras)) FAIL() << "missing test data (tests/data): " << cameras;
+  for (const std::string camera : {"", "1"}) {
+    const test::CommandResult r =
+        test::runShadelab("render " + cameras.string() + " --size 16x12 -o " + path("g.png") +
+                          (camera.empty() ? "" : " --camera " + camera));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Attributes a = oiioAttributes(dir / "g.png");
+    EXPECT_EQ(a.at("camera"), camera.empty() ? "framing the model" : "glTF camera " + camera);
+    EXPECT_EQ(a.at("scene"), cameras.string());
+  }
+}
+
 TEST_F(Provenance, ReferenceRecordsItsSamplesAndTheCpu) {
   const test::CommandResult r =
       test::runShadelab("reference " + path("s.json") + " -o " + path("ref.png") +

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(ZLIB REQUIRED) # png_chunks.h checks CRCs with zlib's crc32
 include(GoogleTest)
 
 # shadelab_test(NAME [DISCOVER_AT_TEST_TIME] LIBS... SOURCES...) — one GoogleTest executable; each
@@ -62,19 +63,28 @@ shadelab_test(test_showcase_sky LIBS shadelab_io PkgConfig::OIIO SOURCES test_sh
 # The script still makes the shipped sky: baked again into the build tree and compared pixel for
 # pixel by OpenImageIO's idiff (half floats: equal where numpy computes the same). Needs numpy in
 # the interpreter CMake found (install-deps.sh's python3-numpy is Debian's python3's).
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy" RESULT_VARIABLE showcase_no_numpy
-                OUTPUT_QUIET ERROR_QUIET)
+# The first python3 on PATH may be another installation without it (a version manager's), so the
+# system's python3 is tried after it.
+set(SHADELAB_NUMPY_PYTHON "")
+foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
+  execute_process(COMMAND ${candidate} -c "import numpy" RESULT_VARIABLE no_numpy
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(no_numpy EQUAL 0)
+    set(SHADELAB_NUMPY_PYTHON ${candidate})
+    break()
+  endif()
+endforeach()
 find_program(IDIFF_EXECUTABLE idiff)
-if(showcase_no_numpy EQUAL 0 AND IDIFF_EXECUTABLE)
+if(SHADELAB_NUMPY_PYTHON AND IDIFF_EXECUTABLE)
   set(remade_sky ${CMAKE_BINARY_DIR}/test-output/showcase/sky.exr)
   add_test(NAME ShowcaseSky.ScriptRemakesTheShippedFile
            COMMAND sh -c "mkdir -p \"$(dirname '${remade_sky}')\" && \"$0\" \"$1\" '${remade_sky}' && \"$2\" -q '${remade_sky}' \"$3\""
-                   ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/make_sky.py ${IDIFF_EXECUTABLE}
+                   ${SHADELAB_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/make_sky.py ${IDIFF_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/data/scenes/showcase/sky.exr)
 else()
-  message(STATUS "ShowcaseSky.ScriptRemakesTheShippedFile skipped: ${Python3_EXECUTABLE} lacks numpy or idiff is missing")
+  message(WARNING "ShowcaseSky.ScriptRemakesTheShippedFile not registered: no python3 with numpy, or no idiff (scripts/install-deps.sh installs both)")
 endif()
-shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)
+shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO ZLIB::ZLIB SOURCES test_png_encoder.cpp)
 shadelab_test(test_png_decoder LIBS shadelab_image PkgConfig::OIIO PkgConfig::PNG
               SOURCES test_png_decoder.cpp)
 shadelab_test(test_image_io LIBS shadelab_image SOURCES test_image_io.cpp)

@@ -55,6 +55,9 @@ if(SHADELAB_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# `cmake --install` and `cpack -G DEB` (the layout and the package: cmake/Install.cmake).
+include(cmake/Install.cmake)
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

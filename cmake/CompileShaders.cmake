@@ -5,7 +5,8 @@
 # validates every result with spirv-val. With CONTROLS_DEFINE, each file is compiled a second time
 # with -DMACRO into NAME.controls.spv: the negative-control variant (test-only; docs/robustness.md),
 # which the renderer loads only for pipelines with naive bits. The custom target `name` depends on
-# all outputs.
+# all outputs and lists them in its property SHADELAB_SPIRV_FILES (cmake/Install.cmake installs
+# them).
 function(shadelab_compile_one_shader src spv dep include_flags)
   get_filename_component(name ${spv} NAME)
   add_custom_command(
@@ -42,4 +43,5 @@ function(shadelab_compile_shaders)
     endif()
   endforeach()
   add_custom_target(${ARG_TARGET} ALL DEPENDS ${outputs})
+  set_property(TARGET ${ARG_TARGET} PROPERTY SHADELAB_SPIRV_FILES ${outputs})
 endfunction()

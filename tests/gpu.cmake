@@ -95,3 +95,13 @@ add_dependencies(test_gpu_shadows shadelab_shaders)
 shadelab_test(test_feature_matrix LIBS shadelab_render shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_feature_matrix.cpp)
 add_dependencies(test_feature_matrix shadelab_shaders)
+
+# `cmake --install` to a temporary prefix and `cpack -G DEB`, each run from /, and the presets
+# (README "Install"). They install and package the tree already built: no build of their own.
+shadelab_test(test_install SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_install.cpp
+                                   ${CMAKE_CURRENT_LIST_DIR}/test_presets.cpp)
+target_compile_definitions(test_install PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>"
+  SHADELAB_BUILD_DIR="${CMAKE_BINARY_DIR}" SHADELAB_SHADER_OUTPUT_DIR="${SHADELAB_SHADER_OUTPUT_DIR}"
+  SHADELAB_CMAKE="${CMAKE_COMMAND}" SHADELAB_CPACK="${CMAKE_CPACK_COMMAND}"
+  SHADELAB_PROJECT_VERSION="${PROJECT_VERSION}")
+add_dependencies(test_install shadelab shadelab_shaders)

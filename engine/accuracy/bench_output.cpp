@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/install_layout.h"
 #include "core/log.h"
-#include "gpu/shaders.h"
 #include "image/image_io.h"
 
 namespace sl {
@@ -250,7 +250,9 @@ void writeReport(const BenchReport &report, const fs::path &dir, bool plots) {
 }
 
 bool runPlots(const fs::path &dir) {
-  const fs::path script = executableDirectory() / "plot_bench.py";
+  // Beside the executable in the build tree, in share/shadelab once installed.
+  fs::path script = executableDirectory() / "plot_bench.py";
+  if (!fs::exists(script)) script = installedDataDirectory() / "plot_bench.py";
   if (!fs::exists(script)) {
     log::warn("bench: {} not found; no plots", script.string());
     return false;

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/install_layout.h"
 #include "core/log.h"
 #include "core/stats.h"
 #include "image/image_io.h"
@@ -200,8 +201,15 @@ Result<BenchScene> loadBenchScene(const std::filesystem::path &p, const LoadOpti
   namespace fs = std::filesystem;
   fs::path resolved = p;
   if (!fs::exists(p) && !p.is_absolute()) {
+    // A shipped scene named as in the source tree (data/scenes/x.json, the defaults): installed,
+    // it is share/shadelab/scenes/x.json (cmake/Install.cmake); else the source tree's.
+    const fs::path fromData = p.lexically_relative("data");
+    const fs::path installed = installedDataDirectory() / fromData;
     const fs::path fromSource = fs::path(SHADELAB_SOURCE_DIR) / p;
-    if (fs::exists(fromSource)) resolved = fromSource;
+    if (!fromData.empty() && *fromData.begin() != ".." && fs::is_regular_file(installed))
+      resolved = installed;
+    else if (fs::exists(fromSource))
+      resolved = fromSource;
   }
   Result<Scene> s = loadSceneOrModel(resolved, std::nullopt, load);
   if (!s) return s.error();

@@ -19,8 +19,9 @@ struct BenchScene {
 };
 
 // A scene file (or a glTF model, as `shadelab render` takes it) by a path from the working
-// directory or, when it is not there, from the source tree the program was built from (so `shadelab
-// bench` finds data/scenes/ from anywhere).
+// directory or, when it is not there, a shipped scene named as in the source tree
+// ("data/scenes/x.json"): the installed copy (share/shadelab/scenes/x.json) or the source tree's
+// the program was built from (so `shadelab bench` finds data/scenes/ from anywhere).
 Result<BenchScene> loadBenchScene(const std::filesystem::path &path, const LoadOptions &load = {});
 
 struct SweepSettings {

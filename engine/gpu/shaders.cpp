@@ -5,27 +5,23 @@
 
 #include <fmt/format.h>
 
+#include "core/install_layout.h"
 #include "gpu/vk_check.h"
 
 namespace sl {
 
-std::filesystem::path executableDirectory() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::current_path() : exe.parent_path();
-}
-
 Result<std::filesystem::path> findShaderDirectory() {
+  const std::filesystem::path built = executableDirectory() / "shaders";
+  const std::filesystem::path installed = installedDataDirectory() / "shaders";
   std::vector<std::filesystem::path> candidates;
   if (const char *env = std::getenv("SHADELAB_SHADER_DIR")) candidates.emplace_back(env);
-  const std::filesystem::path exeDir = executableDirectory();
-  candidates.push_back(exeDir / "shaders");
-  candidates.push_back(exeDir / ".." / "share" / "shadelab" / "shaders");
+  candidates.push_back(built);
+  candidates.push_back(installed);
   for (const auto &dir : candidates)
     if (std::filesystem::exists(dir / "phong.frag.spv")) return dir;
-  return Error{fmt::format(
-      "cannot find the compiled shaders (looked in {}/shaders; set SHADELAB_SHADER_DIR)",
-      exeDir.string())};
+  return Error{
+      fmt::format("cannot find the compiled shaders (looked in {} and {}; set SHADELAB_SHADER_DIR)",
+                  built.string(), installed.string())};
 }
 
 Result<std::vector<std::uint32_t>> loadSpirv(const std::filesystem::path &file) {

@@ -1,6 +1,7 @@
 #pragma once
-// SPIR-V files are built into bin/shaders beside the executables (cmake/CompileShaders.cmake) and
-// found relative to the running executable, never the working directory. Search order:
+// SPIR-V files are built into bin/shaders beside the executables (cmake/CompileShaders.cmake),
+// installed into share/shadelab/shaders (cmake/Install.cmake), and found relative to the running
+// executable, never the working directory (core/install_layout.h). Search order:
 // $SHADELAB_SHADER_DIR, <exe dir>/shaders, <exe dir>/../share/shadelab/shaders.
 #include <cstdint>
 #include <filesystem>
@@ -14,7 +15,6 @@
 
 namespace sl {
 
-std::filesystem::path executableDirectory();
 Result<std::filesystem::path> findShaderDirectory();
 Result<std::vector<std::uint32_t>> loadSpirv(const std::filesystem::path &file);
 

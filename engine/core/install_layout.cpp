@@ -1,0 +1,21 @@
+#include "core/install_layout.h"
+
+// The relative path from the installed executable's folder to its data folder, from
+// cmake/Install.cmake (for example "../share/shadelab").
+#ifndef SHADELAB_DATA_FROM_BIN
+#error "SHADELAB_DATA_FROM_BIN is set by cmake/Install.cmake"
+#endif
+
+namespace sl {
+
+std::filesystem::path executableDirectory() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::current_path() : exe.parent_path();
+}
+
+std::filesystem::path installedDataDirectory() {
+  return (executableDirectory() / SHADELAB_DATA_FROM_BIN).lexically_normal();
+}
+
+} // namespace sl

@@ -1,0 +1,20 @@
+#pragma once
+// Where shadelab finds the files it ships (shaders, the bench plot script, the scenes), found from
+// the running executable and never from the working directory, so that it runs from any folder:
+//   build tree:  build/bin/shadelab, build/bin/shaders/, build/bin/plot_bench.py (source data/)
+//   installed:   PREFIX/bin/shadelab, PREFIX/share/shadelab/{shaders/, plot_bench.py, scenes/}
+// The installed layout is GNUInstallDirs' (cmake/Install.cmake), whatever CMAKE_INSTALL_BINDIR and
+// CMAKE_INSTALL_DATADIR were, so a prefix chosen at install time (`cmake --install --prefix`, a
+// .deb unpacked anywhere) still works: only the path from bin/ to share/shadelab/ is built in.
+#include <filesystem>
+
+namespace sl {
+
+// The folder of the running executable (/proc/self/exe); the working directory if unreadable.
+std::filesystem::path executableDirectory();
+
+// PREFIX/share/shadelab as seen from the running executable, whether or not it exists (in the
+// build tree it does not).
+std::filesystem::path installedDataDirectory();
+
+} // namespace sl

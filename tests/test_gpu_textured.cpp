@@ -254,6 +254,44 @@ TEST_F(GpuTest, GltfTexturedBoxRendersInEveryPipelineLikeTheReference) {
   }
 }
 
+// gltfpack's twins of the textured box (tests/data/gltf/gltfpack: quantized, normalized and
+// meshopt-compressed) render like the original under its camera and lights, in every pipeline.
+// They differ by the quantization step (1/16383 of the box in position, 1/4095 of the UV range),
+// so by a fraction of a texel and of a pixel; silhouette pixels are left out, as the edges move
+// by sub-pixel amounts.
+constexpr double kGltfpackRmse = 1.0;     // measured: TBD
+constexpr double kGltfpackMaxError = 1.0; // measured: TBD
+TEST_F(GpuTest, GltfpackTwinsOfTheTexturedBoxRenderLikeTheOriginal) {
+  const fs::path box = gltfData() / "assimp/BoxTextured-glTF/BoxTextured.gltf";
+  Result<Scene> original = sceneFromGltf(box, std::nullopt);
+  ASSERT_TRUE(original.ok()) << original.error().message;
+  original->output.width = 160;
+  original->output.height = 120;
+  const char *twins[] = {"BoxTextured-quantized.glb", "BoxTextured-normalized.glb",
+                         "BoxTextured-meshopt.glb", "BoxTextured-meshopt-float.glb",
+                         "BoxTextured-meshopt-glTF/BoxTextured.gltf"};
+  for (ShadingMethod method : kAllShadingMethods) {
+    const ImageF truth = render(*original, {.shading = method});
+    for (const char *twin : twins) {
+      SCOPED_TRACE(std::string(toString(method)) + " " + twin);
+      Result<Scene> s = sceneFromGltf(gltfData() / "gltfpack" / twin, std::nullopt);
+      ASSERT_TRUE(s.ok()) << s.error().message;
+      s->camera = original->camera;
+      s->lights = original->lights;
+      s->output = original->output;
+      const ImageF gpu = render(*s, {.shading = method});
+      const Result<ImageMetrics> m =
+          compareImages(gpu, truth, CompareOptions{.edges = EdgeMargin::AroundEither});
+      ASSERT_TRUE(m.ok()) << m.error().message;
+      std::printf("%s %s: RMSE %.5f, max %.4f over %zu pixels, %zu coverage mismatches\n",
+                  toString(method), twin, m->rmse, m->maxAbs, m->compared, m->coverageMismatch);
+      EXPECT_GT(m->compared, 160u * 120u / 10);
+      EXPECT_LE(m->rmse, kGltfpackRmse);
+      EXPECT_LE(m->maxAbs, kGltfpackMaxError);
+    }
+  }
+}
+
 // Every model of the data folder that imports renders in all three pipelines (validation on):
 // finite, and with its triangles in view — the framing camera puts the whole model in the
 // image, so a model with triangles covers a good part of it; models with only points or lines

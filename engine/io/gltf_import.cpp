@@ -5,7 +5,8 @@
 //      JSON parsed;
 //   2. the JSON, against the subset of the glTF schema this importer reads (gltf_schema.h);
 //   3. every external file read up front, and tinygltf's model of the JSON (gltf_files.h), less
-//      the valid parts tinygltf 2.7 would refuse (jsonForTinygltf);
+//      the valid parts tinygltf 2.7 would refuse (jsonForTinygltf), its EXT_meshopt_compression
+//      views decoded (gltf_meshopt.h);
 //   4. the conversion into sl::Scene (gltf_convert.h): materials and textures
 //      (gltf_materials.h), the node hierarchy with its meshes, cameras and lights (gltf_nodes.h),
 //      each primitive's accessors read bounds-checked (gltf_meshes.h, gltf_accessors.h).
@@ -22,6 +23,7 @@
 #include "io/gltf_files.h"
 #include "io/gltf_ignored.h"
 #include "io/gltf_materials.h"
+#include "io/gltf_meshopt.h"
 #include "io/gltf_messages.h"
 #include "io/gltf_nodes.h"
 #include "io/gltf_schema.h"
@@ -87,11 +89,14 @@ GltfModel importBytes(const std::uint8_t *data, std::size_t size, const Source &
   if (!text.empty()) forTinygltf.json = text;
   tinygltf::Model model = loadTinygltf(forTinygltf, files, plan, warnings);
   restoreBufferlessIndices(model, plan, warnings);
+  for (std::size_t b = 0; b < plan.datalessBuffers.size(); ++b)
+    if (plan.datalessBuffers[b]) model.buffers.at(b).data.clear(); // jsonForTinygltf's byte
   // One budget over the whole import, from the bytes it was given (gltf_budget.h).
   ImportCost cost;
   cost.inputBytes = size;
   for (const auto &[path, bytes] : files) cost.inputBytes += bytes.size();
   cost.budget = importBudget(cost.inputBytes);
+  decodeMeshoptViews(model, plan.meshoptViews, cost);
   return convert(model, plan, source, imageNames, std::move(warnings), cost);
 }
 

@@ -56,6 +56,8 @@ void checkBuffer(const Node &b, std::size_t index, const Container &c, Plan &pla
   const std::uint64_t length = readUnsigned(required(b, "byteLength"), 1, UINT64_MAX);
   plan.bufferLengths.push_back(length);
   const Node uri = member(b, "uri");
+  plan.datalessBuffers.push_back(!uri && isFallbackBuffer(b));
+  if (plan.datalessBuffers.back()) return;
   if (!uri) {
     if (!c.glb) failAt(member(b, "uri"), "is required (a .gltf has no binary chunk)");
     if (index != 0) failAt(uri, "is required (only buffer 0 may refer to the GLB binary chunk)");
@@ -71,7 +73,7 @@ void checkBuffer(const Node &b, std::size_t index, const Container &c, Plan &pla
            fmt::format("the data URI holds {}, byteLength says {}", plural(*size, "byte"), length));
 }
 
-void checkBufferView(const Node &v, const Counts &counts, const Plan &plan) {
+void checkBufferView(const Node &v, std::size_t index, const Counts &counts, Plan &plan) {
   const std::uint64_t buffer = readIndex(required(v, "buffer"), counts.buffers, "buffers");
   const std::uint64_t offset = optUnsigned(v, "byteOffset", 0, UINT64_MAX).value_or(0);
   const std::uint64_t length = readUnsigned(required(v, "byteLength"), 1, UINT64_MAX);
@@ -83,6 +85,14 @@ void checkBufferView(const Node &v, const Counts &counts, const Plan &plan) {
     failAt(v, fmt::format("bytes {}..{} are out of range of buffer {} ({})", offset,
                           offset + std::min(length, UINT64_MAX - offset), buffer,
                           plural(available, "byte")));
+  const Node ext = member(v, "extensions");
+  if (const Node meshopt = ext ? member(ext, "EXT_meshopt_compression") : Node{})
+    plan.meshoptViews.push_back(checkMeshoptView(meshopt, index, length, plan.bufferLengths));
+  else if (plan.datalessBuffers[buffer])
+    failAt(member(v, "buffer"),
+           fmt::format("buffer {} is a fallback buffer without data, which only views with "
+                       "EXT_meshopt_compression may use",
+                       buffer));
 }
 
 void checkSparse(const Node &s, const Counts &counts, std::uint64_t count) {
@@ -116,20 +126,41 @@ void checkAccessor(const Node &a, const Counts &counts) {
   if (const Node s = member(a, "sparse")) checkSparse(s, counts, count);
 }
 
-// An attribute's accessor must be of one of the types the spec allows for it (3.7.2.1).
-void checkAttributeType(const Node &attribute, const Json &accessor, std::string_view name) {
+// An attribute's accessor must be of one of the types the spec allows for it (3.7.2.1), or with
+// KHR_mesh_quantization (`quantized`) one of those its table adds: positions of any byte or short
+// type, normalized or not; normals and tangents of normalized signed bytes or shorts; texture
+// coordinates of any byte or short type.
+void checkAttributeType(const Node &attribute, const Json &accessor, std::string_view name,
+                        bool quantized) {
   const std::string &type = accessor.at("type").get_ref<const std::string &>();
   const std::uint64_t component = accessor.at("componentType").get<std::uint64_t>();
+  const bool normalized = accessor.value("normalized", false);
+  const bool small = component != kUnsignedInt && component != kFloat;
+  const bool signedNormalized = (component == kByte || component == kShort) && normalized;
   auto expect = [&](bool ok, std::string_view what) {
     if (!ok)
-      failAt(attribute, fmt::format("{} must be {}, accessor {} is {} of component type {}", name,
-                                    what, attribute->get<std::uint64_t>(), type, component));
+      failAt(attribute, fmt::format("{} must be {}, accessor {} is {} of component type {}{}", name,
+                                    what, attribute->get<std::uint64_t>(), type, component,
+                                    normalized ? " (normalized)" : ""));
   };
-  if (name == "POSITION" || name == "NORMAL")
-    expect(type == "VEC3" && component == kFloat, "VEC3 of floats (5126)");
+  const std::string_view withQuantization = quantized ? "" : " (others need KHR_mesh_quantization)";
+  if (name == "POSITION")
+    expect(type == "VEC3" && (component == kFloat || (quantized && small)),
+           quantized ? "VEC3 of floats, bytes or shorts" : "VEC3 of floats (5126)");
+  if (name == "NORMAL" || name == "TANGENT")
+    expect(type == (name == "NORMAL" ? "VEC3" : "VEC4") &&
+               (component == kFloat || (quantized && signedNormalized)),
+           fmt::format("{} of floats{}", name == "NORMAL" ? "VEC3" : "VEC4",
+                       quantized ? " or normalized signed bytes or shorts" : " (5126)"));
   if (name.rfind("TEXCOORD_", 0) == 0)
-    expect(type == "VEC2" && component != kUnsignedInt,
-           "VEC2 of floats or (normalized) bytes or shorts");
+    expect(type == "VEC2" && (component == kFloat || (small && (quantized || normalized))),
+           fmt::format("VEC2 of floats or {}bytes or shorts{}", quantized ? "" : "normalized ",
+                       withQuantization));
+}
+
+bool usesExtension(const Node &root, std::string_view name) {
+  const Node used = member(root, "extensionsUsed");
+  return used && used->is_array() && std::find(used->begin(), used->end(), name) != used->end();
 }
 
 void checkPrimitive(const Node &p, const Node &root, const Counts &counts) {
@@ -142,7 +173,7 @@ void checkPrimitive(const Node &p, const Node &root, const Counts &counts) {
   for (auto it = attributes->begin(); it != attributes->end(); ++it) {
     const Node a = member(attributes, it.key());
     const Json &accessor = accessors.at(readIndex(a, counts.accessors, "accessors"));
-    checkAttributeType(a, accessor, it.key());
+    checkAttributeType(a, accessor, it.key(), usesExtension(root, "KHR_mesh_quantization"));
     const std::uint64_t n = accessor.at("count").get<std::uint64_t>();
     if (vertexCount && n != *vertexCount)
       failAt(a, fmt::format("accessor {} has {}, the {} accessor {}", a->get<std::uint64_t>(),
@@ -440,6 +471,18 @@ void findBufferlessIndices(const Node &root, Plan &plan) {
   });
 }
 
+// The buffers with a one-byte data URI for each dataless fallback buffer, which tinygltf would
+// otherwise look for in the GLB binary chunk or refuse.
+Json buffersForTinygltf(const Json &buffers, const Plan &plan) {
+  Json out = buffers; // a copy only for the files that have dataless buffers
+  for (std::size_t i = 0; i < plan.datalessBuffers.size(); ++i)
+    if (plan.datalessBuffers[i]) {
+      out.at(i)["uri"] = "data:application/octet-stream;base64,AA==";
+      out.at(i)["byteLength"] = 1;
+    }
+  return out;
+}
+
 } // namespace
 
 Plan checkSchema(const Json &json, const Container &c) {
@@ -454,7 +497,7 @@ Plan checkSchema(const Json &json, const Container &c) {
   optIndex(root, "scene", n.scenes, "scenes");
   forEachObject(root, "buffers", [&](const Node &b, std::size_t i) { checkBuffer(b, i, c, plan); });
   forEachObject(root, "bufferViews",
-                [&](const Node &v, std::size_t) { checkBufferView(v, n, plan); });
+                [&](const Node &v, std::size_t i) { checkBufferView(v, i, n, plan); });
   forEachObject(root, "accessors", [&](const Node &a, std::size_t) { checkAccessor(a, n); });
   forEachObject(root, "images", [&](const Node &i, std::size_t) { checkImage(i, n); });
   forEachObject(root, "samplers", [&](const Node &s, std::size_t) { checkSampler(s); });
@@ -484,7 +527,9 @@ Plan checkSchema(const Json &json, const Container &c) {
 }
 
 std::string jsonForTinygltf(const Json &json, const Plan &plan) {
-  if (!plan.skinsOrAnimationsRefused && plan.bufferlessIndices.empty()) return {};
+  const bool dataless = std::find(plan.datalessBuffers.begin(), plan.datalessBuffers.end(), true) !=
+                        plan.datalessBuffers.end();
+  if (!plan.skinsOrAnimationsRefused && plan.bufferlessIndices.empty() && !dataless) return {};
   // Written member by member into one stream, so that only the output is a copy (a large file's
   // bulk is its data URIs, in buffers and images, which are streamed from the parsed document).
   std::ostringstream out;
@@ -494,6 +539,10 @@ std::string jsonForTinygltf(const Json &json, const Plan &plan) {
     if (plan.skinsOrAnimationsRefused && (key == "skins" || key == "animations")) continue;
     out << (first ? "" : ",") << Json(key) << ':';
     first = false;
+    if (key == "buffers" && dataless) {
+      out << buffersForTinygltf(value, plan);
+      continue;
+    }
     if (key != "meshes" || plan.bufferlessIndices.empty()) {
       out << value;
       continue;

@@ -11,6 +11,7 @@
 
 #include "io/gltf_container.h"
 #include "io/gltf_json.h"
+#include "io/gltf_meshopt.h"
 
 namespace sl::gltf {
 
@@ -32,7 +33,7 @@ struct BufferlessIndices {
 // one that uses any other gets a warning (gltf_ignored.h).
 inline constexpr std::string_view kSupportedExtensions[] = {
     "KHR_texture_transform", "KHR_materials_specular", "KHR_materials_emissive_strength",
-    "KHR_lights_punctual"};
+    "KHR_lights_punctual",   "KHR_mesh_quantization",  "EXT_meshopt_compression"};
 
 // What the check learns that later stages need.
 struct Plan {
@@ -40,6 +41,10 @@ struct Plan {
   std::vector<std::uint64_t> bufferLengths;
   std::vector<bool> usedImages; // used by some material's base colour texture
   std::vector<BufferlessIndices> bufferlessIndices;
+  // EXT_meshopt_compression: the compressed views, and the fallback buffers without a uri, whose
+  // data tinygltf is not to look for (the compressed views are decoded instead).
+  std::vector<MeshoptView> meshoptViews;
+  std::vector<bool> datalessBuffers;
   // Some skin or animation is valid glTF 2.0 that tinygltf 2.7 refuses: a skin without
   // inverseBindMatrices, a channel target without node (KHR_animation_pointer's, say).
   bool skinsOrAnimationsRefused = false;
@@ -67,9 +72,10 @@ Plan checkSchema(const Json &json, const Container &c);
 
 // The checked document as tinygltf is to parse it, where tinygltf 2.7 would refuse valid glTF:
 // without skins and animations (which the import ignores, counting them from Plan::counts) if
-// Plan::skinsOrAnimationsRefused, and without the `indices` of Plan::bufferlessIndices (put back
-// into tinygltf's model afterwards). Empty when the file's own JSON text can be parsed as it is,
-// which spares copying a large one.
+// Plan::skinsOrAnimationsRefused, without the `indices` of Plan::bufferlessIndices (put back
+// into tinygltf's model afterwards), and with a one-byte data URI for each of
+// Plan::datalessBuffers (emptied afterwards). Empty when the file's own JSON text can be parsed as
+// it is, which spares copying a large one.
 std::string jsonForTinygltf(const Json &json, const Plan &plan);
 
 } // namespace sl::gltf

@@ -1,0 +1,302 @@
+// Models as gltfpack writes them (tests/data/gltf/gltfpack, made from the textured box of
+// tests/data/gltf/assimp; README.md there): KHR_mesh_quantization (integer and normalized
+// positions, byte normals, 16-bit UVs whose range is put back by KHR_texture_transform) and
+// EXT_meshopt_compression (-cc: compressed buffer views, octahedral and exponential filters, a
+// fallback buffer without data). Each must import to the original's geometry within the
+// quantization step gltfpack used; the truth is the original float model, read by the float path,
+// and the step follows from its extent and gltfpack's default bit counts (-vp 14, -vt 12, -vn 8).
+// Broken compressed data must fail with one line naming the file.
+#include "io/gltf_import.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gltf_test_support.h"
+
+namespace sl {
+namespace {
+
+using namespace gltf_test;
+namespace fs = std::filesystem;
+
+const fs::path kData = fs::path(SHADELAB_TEST_DATA_DIR) / "gltf";
+
+// The packed twins of two models: the textured box (CC-BY 4.0) and a sphere (CC0) whose normals
+// point every way, and whose positions, unlike the box's corners, fall between grid points.
+const fs::path kBox = kData / "assimp/BoxTextured-glTF/BoxTextured.gltf";
+const fs::path kSphere = kData / "assimp/AnimatedMorphSphere/glTF/AnimatedMorphSphere.gltf";
+struct Packed {
+  const char *file;
+  fs::path original;
+  enum Positions { Integers, Normalized, Floats } positions;
+};
+const Packed kPacked[] = {
+    {"gltfpack/BoxTextured-quantized.glb", kBox, Packed::Integers},
+    {"gltfpack/BoxTextured-normalized.glb", kBox, Packed::Normalized},
+    {"gltfpack/BoxTextured-meshopt.glb", kBox, Packed::Integers},
+    {"gltfpack/BoxTextured-meshopt-float.glb", kBox, Packed::Floats},
+    {"gltfpack/BoxTextured-meshopt-glTF/BoxTextured.gltf", kBox, Packed::Integers},
+    {"gltfpack/AnimatedMorphSphere-meshopt.glb", kSphere, Packed::Integers},
+};
+constexpr int kPositionBits = 14; // gltfpack -vp default
+constexpr int kUvBits = 12;       // gltfpack -vt default
+// gltfpack -vn 8: normals as 8-bit components, octahedral under -cc: measured 0.0149 (the
+// sphere; the box's axis-aligned normals are exact), about two steps of 1/127.
+constexpr float kNormalError = 0.02f;
+
+// A vertex in world space with the UV its texture is sampled at (after KHR_texture_transform).
+struct WorldVertex {
+  glm::vec3 position, normal;
+  glm::vec2 uv;
+};
+
+struct WorldMesh {
+  std::vector<WorldVertex> vertices;
+  std::vector<std::uint32_t> indices;
+  bool textured = false;
+  float unitLength = 1; // the length of one object-space unit in world space
+};
+
+WorldMesh worldMesh(const GltfModel &m) {
+  EXPECT_EQ(m.scene.objects.size(), 1u);
+  const Object &o = m.scene.objects.at(0);
+  const Mesh &mesh = m.scene.meshes.at(o.mesh.meshIndex);
+  const std::optional<TextureRef> &t = m.scene.materials.at(o.material).texture;
+  EXPECT_TRUE(!t || t->rotation == 0.0f); // so that uv' = uv · scale + offset
+  const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(o.parent)));
+  WorldMesh w;
+  for (const Vertex &v : mesh.vertices)
+    w.vertices.push_back({glm::vec3(o.parent * glm::vec4(v.position, 1.0f)),
+                          glm::normalize(normalMatrix * v.normal),
+                          t ? v.uv * t->scale + t->offset : v.uv});
+  w.indices = mesh.indices;
+  w.textured = t.has_value();
+  w.unitLength = glm::length(glm::vec3(o.parent[0]));
+  return w;
+}
+
+// Each triangle as its vertices' indices, rotated so that the smallest comes first (the winding
+// is kept).
+std::set<std::array<std::uint32_t, 3>> triangles(const std::vector<std::uint32_t> &indices,
+                                                 const std::vector<std::uint32_t> &map) {
+  std::set<std::array<std::uint32_t, 3>> out;
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    std::array<std::uint32_t, 3> a = {map[indices[t]], map[indices[t + 1]], map[indices[t + 2]]};
+    std::rotate(a.begin(), std::min_element(a.begin(), a.end()), a.end());
+    out.insert(a);
+  }
+  return out;
+}
+
+struct Errors {
+  float position = 0, normal = 0, uv = 0; // the worst, in grid steps (normal: a length)
+};
+
+// Matches each vertex of `packed` to the vertex of `truth` nearest in position and normal (gltfpack
+// reorders vertices; a box corner has three, one per face), returns the match in `match` and the
+// worst errors.
+Errors compare(const WorldMesh &truth, const WorldMesh &packed, float positionStep,
+               glm::vec2 uvStep, std::vector<std::uint32_t> &match) {
+  Errors e;
+  match.resize(packed.vertices.size());
+  for (std::size_t i = 0; i < packed.vertices.size(); ++i) {
+    const WorldVertex &v = packed.vertices[i];
+    auto distance = [&](const WorldVertex &t) {
+      return glm::length(t.position - v.position) / positionStep + glm::length(t.normal - v.normal);
+    };
+    match[i] = std::uint32_t(
+        std::min_element(truth.vertices.begin(), truth.vertices.end(),
+                         [&](const auto &a, const auto &b) { return distance(a) < distance(b); }) -
+        truth.vertices.begin());
+    const WorldVertex &t = truth.vertices[match[i]];
+    const glm::vec3 dp = glm::abs(t.position - v.position) / positionStep;
+    e.position = std::max({e.position, dp.x, dp.y, dp.z});
+    e.normal = std::max(e.normal, glm::length(t.normal - v.normal));
+    if (!truth.textured) continue;
+    const glm::vec2 duv = glm::abs(t.uv - v.uv) / uvStep;
+    e.uv = std::max({e.uv, duv.x, duv.y});
+  }
+  return e;
+}
+
+TEST(GltfPacked, EveryPackedTwinHasTheOriginalsGeometryWithinTheQuantizationStep) {
+  for (const Packed &p : kPacked) {
+    SCOPED_TRACE(p.file);
+    Result<GltfModel> original = importGltf(p.original);
+    ASSERT_TRUE(original.ok()) << original.error().message;
+    const WorldMesh truth = worldMesh(*original);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    glm::vec2 uvLo(1e30f), uvHi(-1e30f);
+    for (const WorldVertex &v : truth.vertices) {
+      lo = glm::min(lo, v.position), hi = glm::max(hi, v.position);
+      uvLo = glm::min(uvLo, v.uv), uvHi = glm::max(uvHi, v.uv);
+    }
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    Result<GltfModel> packed = importGltf(kData / p.file);
+    ASSERT_TRUE(packed.ok()) << packed.error().message;
+    if (p.original == kBox) { // the sphere warns of its morph targets and animation
+      EXPECT_TRUE(packed->warnings.empty()) << packed->warnings.front();
+    }
+    const WorldMesh w = worldMesh(*packed);
+    ASSERT_EQ(w.vertices.size(), truth.vertices.size());
+    ASSERT_EQ(w.textured, truth.textured);
+    // Positions lie on a grid of integers (normalized: of integers / 65535) that the node's scale
+    // maps into place: one step is one integer. gltfpack spans 2^14 - 1 steps over the range of
+    // every position the mesh takes (its morph targets' too), so a step is at least
+    // extent / 16383. Floats (-vpf) keep their value to float precision.
+    const float positionStep = p.positions == Packed::Floats       ? extent * 1e-6f
+                               : p.positions == Packed::Normalized ? w.unitLength / 65535.0f
+                                                                   : w.unitLength;
+    if (p.positions != Packed::Floats) {
+      EXPECT_GE(positionStep * 1.0001f, extent / float((1 << kPositionBits) - 1));
+    }
+    // UVs: 2^12 - 1 steps over their range on each axis.
+    const glm::vec2 uvStep = (uvHi - uvLo) / float((1 << kUvBits) - 1);
+    std::vector<std::uint32_t> match;
+    const Errors e = compare(truth, w, positionStep, uvStep, match);
+    std::printf("%s: worst error %.3f position steps (%.3g of the extent), %.3f UV steps, "
+                "normal %.4f\n",
+                p.file, e.position, e.position * positionStep / extent, e.uv, e.normal);
+    EXPECT_LE(e.position, 0.5f + 1e-2f); // rounding to the grid, and float arithmetic
+    EXPECT_LE(e.uv, 0.5f + 1e-2f);
+    EXPECT_LE(e.normal, kNormalError);
+    EXPECT_EQ(std::set<std::uint32_t>(match.begin(), match.end()).size(), match.size());
+    std::vector<std::uint32_t> identity(truth.vertices.size());
+    for (std::uint32_t i = 0; i < identity.size(); ++i) identity[i] = i;
+    EXPECT_EQ(triangles(w.indices, match), triangles(truth.indices, identity));
+  }
+}
+
+// ---- broken compressed data -----------------------------------------------------------------
+
+struct GlbParts {
+  Json json;
+  std::vector<std::uint8_t> bin;
+};
+
+GlbParts readGlb(const fs::path &file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  std::uint32_t jsonLength, binLength;
+  std::memcpy(&jsonLength, bytes.data() + 12, 4);
+  std::memcpy(&binLength, bytes.data() + 20 + jsonLength, 4);
+  const auto bin = bytes.begin() + 28 + jsonLength;
+  return {Json::parse(bytes.begin() + 20, bytes.begin() + 20 + jsonLength),
+          std::vector<std::uint8_t>(bin, bin + binLength)};
+}
+
+const std::string kName = "packed.glb";
+
+Result<GltfModel> importParts(const GlbParts &p) {
+  const std::vector<std::uint8_t> bytes = glb(p.json.dump(), p.bin);
+  return importGltfMemory(bytes.data(), bytes.size(), kName);
+}
+
+// bufferViews[2] holds the positions: 24 × 8 bytes (VEC3 of unsigned shorts, padded), 120 bytes
+// compressed, no filter.
+Json &positions(GlbParts &p) {
+  return p.json["bufferViews"][2]["extensions"]["EXT_meshopt_compression"];
+}
+
+TEST(GltfPacked, TheMeshoptTwinItselfImports) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-meshopt.glb");
+  ASSERT_EQ(positions(p)["byteLength"], 120);
+  ASSERT_EQ(positions(p)["count"], 24);
+  EXPECT_TRUE(importParts(p).ok());
+}
+
+TEST(GltfPacked, TruncatedCompressedDataIsOneLineNamingTheView) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-meshopt.glb");
+  positions(p)["byteLength"] = 60; // half of it
+  EXPECT_TRUE(failsWith(importParts(p), kName,
+                        "bufferViews[2].extensions.EXT_meshopt_compression: the compressed data is "
+                        "malformed or truncated"));
+}
+
+TEST(GltfPacked, CorruptCompressedDataIsOneLine) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-meshopt.glb");
+  const std::size_t offset = positions(p)["byteOffset"];
+  p.bin[offset] = 0x55; // the vertex codec's header byte (0xa0 for version 0)
+  EXPECT_TRUE(failsWith(importParts(p), kName, "malformed or truncated"));
+}
+
+TEST(GltfPacked, ALyingCountIsRefusedBeforeAnythingIsAllocated) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-meshopt.glb");
+  positions(p)["count"] = 1'000'000'000'000ull; // 8 TB from 120 bytes
+  EXPECT_TRUE(failsWith(importParts(p), kName, "cannot be decoded from 120 compressed bytes"));
+  // Within what 120 bytes could hold (64 decoded bytes per byte), but not what they hold.
+  positions(p)["count"] = 900;
+  EXPECT_TRUE(failsWith(importParts(p), kName, "malformed or truncated"));
+}
+
+TEST(GltfPacked, TheExtensionsRulesAreChecked) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-meshopt.glb");
+  GlbParts q = p;
+  positions(q)["filter"] = "QUATERNION"; // needs 8-byte elements: these are, so: TRIANGLES
+  positions(q)["mode"] = "TRIANGLES";
+  EXPECT_TRUE(failsWith(importParts(q), kName, "byteStride: must be 2 or 4"));
+  q = p;
+  positions(q)["filter"] = "OCTAHEDRAL";
+  positions(q)["byteStride"] = 12;
+  EXPECT_TRUE(failsWith(importParts(q), kName, "must be 4 or 8, got 12"));
+  q = p;
+  positions(q)["count"] = 20; // 160 bytes, the view has 192
+  EXPECT_TRUE(failsWith(importParts(q), kName, "do not fill the bufferView's byteLength 192"));
+  q = p;
+  positions(q)["mode"] = "VERTICES";
+  EXPECT_TRUE(failsWith(importParts(q), kName, "EXT_meshopt_compression.mode"));
+}
+
+TEST(GltfPacked, TheFallbackBufferHoldsNoDataToRead) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-meshopt.glb");
+  ASSERT_EQ(p.json["buffers"][1]["extensions"]["EXT_meshopt_compression"]["fallback"], true);
+  GlbParts q = p;
+  q.json["bufferViews"][2].erase("extensions"); // read as it is: from the fallback buffer
+  EXPECT_TRUE(failsWith(importParts(q), kName,
+                        "bufferViews[2].buffer: buffer 1 is a fallback buffer without data"));
+  q = p;
+  positions(q)["buffer"] = 1;
+  positions(q)["byteOffset"] = 0;
+  EXPECT_TRUE(failsWith(importParts(q), kName, "a fallback buffer holds no compressed data"));
+  q = p;
+  q.json["buffers"][1].erase("extensions"); // then it needs a uri, as any buffer but the GLB's
+  EXPECT_TRUE(failsWith(importParts(q), kName, "buffers[1]"));
+}
+
+// ---- KHR_mesh_quantization's types ----------------------------------------------------------
+
+TEST(GltfPacked, QuantizedAttributesNeedTheExtensionAndItsTypes) {
+  GlbParts p = readGlb(kData / "gltfpack/BoxTextured-quantized.glb");
+  ASSERT_EQ(p.json["accessors"][1]["componentType"], 5123); // POSITION: unsigned shorts
+  GlbParts q = p;
+  q.json["extensionsUsed"] = Json::array({"KHR_texture_transform"});
+  q.json.erase("extensionsRequired");
+  EXPECT_TRUE(failsWith(importParts(q), kName,
+                        "attributes.NORMAL: NORMAL must be VEC3 of floats (5126), accessor 0 is "
+                        "VEC3 of component type 5120 (normalized)"));
+  q.json["meshes"][0]["primitives"][0]["attributes"].erase("NORMAL");
+  EXPECT_TRUE(failsWith(importParts(q), kName,
+                        "attributes.POSITION: POSITION must be VEC3 of floats (5126), accessor 1 "
+                        "is VEC3 of component type 5123"));
+  q = p;
+  q.json["accessors"][0]["componentType"] = 5121; // NORMAL: unsigned bytes
+  EXPECT_TRUE(failsWith(importParts(q), kName,
+                        "NORMAL must be VEC3 of floats or normalized signed bytes or shorts"));
+  q = p;
+  q.json["accessors"][0]["normalized"] = false; // NORMAL: bytes, not normalized
+  EXPECT_TRUE(failsWith(importParts(q), kName, "accessor 0 is VEC3 of component type 5120"));
+}
+
+} // namespace
+} // namespace sl

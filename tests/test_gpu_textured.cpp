@@ -254,40 +254,52 @@ TEST_F(GpuTest, GltfTexturedBoxRendersInEveryPipelineLikeTheReference) {
   }
 }
 
-// gltfpack's twins of the textured box (tests/data/gltf/gltfpack: quantized, normalized and
-// meshopt-compressed) render like the original under its camera and lights, in every pipeline.
-// They differ by the quantization step (1/16383 of the box in position, 1/4095 of the UV range),
-// so by a fraction of a texel and of a pixel; silhouette pixels are left out, as the edges move
-// by sub-pixel amounts.
-constexpr double kGltfpackRmse = 1.0;     // measured: TBD
-constexpr double kGltfpackMaxError = 1.0; // measured: TBD
-TEST_F(GpuTest, GltfpackTwinsOfTheTexturedBoxRenderLikeTheOriginal) {
-  const fs::path box = gltfData() / "assimp/BoxTextured-glTF/BoxTextured.gltf";
-  Result<Scene> original = sceneFromGltf(box, std::nullopt);
-  ASSERT_TRUE(original.ok()) << original.error().message;
-  original->output.width = 160;
-  original->output.height = 120;
-  const char *twins[] = {"BoxTextured-quantized.glb", "BoxTextured-normalized.glb",
-                         "BoxTextured-meshopt.glb", "BoxTextured-meshopt-float.glb",
-                         "BoxTextured-meshopt-glTF/BoxTextured.gltf"};
-  for (ShadingMethod method : kAllShadingMethods) {
-    const ImageF truth = render(*original, {.shading = method});
-    for (const char *twin : twins) {
+// gltfpack's twins (tests/data/gltf/gltfpack: quantized, normalized and meshopt-compressed) render
+// like their originals under the original's camera and lights, in every pipeline. They differ by
+// the quantization step (positions 1/16383 of the quantized range, UVs 1/4095 of theirs, normals
+// 8 bits), so by a fraction of a texel and of a pixel; silhouette pixels are left out, as the
+// edges move by sub-pixel amounts. Measured (lavapipe): RMSE 0.0015 flat, 0.0024 Gouraud and
+// Phong for the box (max 0.030, a texel edge shifted), 0.0038 and 0.0049 for the sphere, whose
+// only pixels above 0.06 are 3 of 2781 at its pole, where slivers of triangles meet and
+// sub-step moves change which one a pixel centre hits. Tolerances: about twice that.
+constexpr double kGltfpackRmse = 0.01;
+constexpr double kGltfpackMaxError = 0.06;
+constexpr std::size_t kGltfpackOutliersPer = 500; // at most 1 pixel in 500 above kGltfpackMaxError
+TEST_F(GpuTest, GltfpackTwinsRenderLikeTheirOriginals) {
+  const std::pair<const char *, const char *> twins[] = {
+      {"assimp/BoxTextured-glTF/BoxTextured.gltf", "gltfpack/BoxTextured-quantized.glb"},
+      {"assimp/BoxTextured-glTF/BoxTextured.gltf", "gltfpack/BoxTextured-normalized.glb"},
+      {"assimp/BoxTextured-glTF/BoxTextured.gltf", "gltfpack/BoxTextured-meshopt.glb"},
+      {"assimp/BoxTextured-glTF/BoxTextured.gltf", "gltfpack/BoxTextured-meshopt-float.glb"},
+      {"assimp/BoxTextured-glTF/BoxTextured.gltf",
+       "gltfpack/BoxTextured-meshopt-glTF/BoxTextured.gltf"},
+      {"assimp/AnimatedMorphSphere/glTF/AnimatedMorphSphere.gltf",
+       "gltfpack/AnimatedMorphSphere-meshopt.glb"}};
+  for (const auto &[originalFile, twin] : twins) {
+    Result<Scene> original = sceneFromGltf(gltfData() / originalFile, std::nullopt);
+    ASSERT_TRUE(original.ok()) << original.error().message;
+    original->output.width = 160;
+    original->output.height = 120;
+    Result<Scene> s = sceneFromGltf(gltfData() / twin, std::nullopt);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    s->camera = original->camera;
+    s->lights = original->lights;
+    s->output = original->output;
+    for (ShadingMethod method : kAllShadingMethods) {
       SCOPED_TRACE(std::string(toString(method)) + " " + twin);
-      Result<Scene> s = sceneFromGltf(gltfData() / "gltfpack" / twin, std::nullopt);
-      ASSERT_TRUE(s.ok()) << s.error().message;
-      s->camera = original->camera;
-      s->lights = original->lights;
-      s->output = original->output;
+      const ImageF truth = render(*original, {.shading = method});
       const ImageF gpu = render(*s, {.shading = method});
-      const Result<ImageMetrics> m =
-          compareImages(gpu, truth, CompareOptions{.edges = EdgeMargin::AroundEither});
+      Result<ImageMetrics> m = compareImages(
+          gpu, truth,
+          CompareOptions{.edges = EdgeMargin::AroundEither, .tolerance = kGltfpackMaxError});
       ASSERT_TRUE(m.ok()) << m.error().message;
-      std::printf("%s %s: RMSE %.5f, max %.4f over %zu pixels, %zu coverage mismatches\n",
-                  toString(method), twin, m->rmse, m->maxAbs, m->compared, m->coverageMismatch);
+      std::printf("%s %s: RMSE %.5f, max %.4f at (%u, %u), %zu of %zu pixels above %.2f, %zu "
+                  "coverage mismatches\n",
+                  toString(method), twin, m->rmse, m->maxAbs, m->worstX, m->worstY,
+                  m->aboveTolerance, m->compared, kGltfpackMaxError, m->coverageMismatch);
       EXPECT_GT(m->compared, 160u * 120u / 10);
       EXPECT_LE(m->rmse, kGltfpackRmse);
-      EXPECT_LE(m->maxAbs, kGltfpackMaxError);
+      EXPECT_LE(m->aboveTolerance, m->compared / kGltfpackOutliersPer);
     }
   }
 }

@@ -55,7 +55,10 @@ shadelab_test(test_gltf_schema LIBS shadelab_io shadelab_image SOURCES test_gltf
 shadelab_test(test_gltf_materials LIBS shadelab_io shadelab_image SOURCES test_gltf_materials.cpp)
 shadelab_test(test_gltf_models LIBS shadelab_io shadelab_image SOURCES test_gltf_models.cpp)
 shadelab_test(test_gltf_files LIBS shadelab_io shadelab_image SOURCES test_gltf_files.cpp)
-shadelab_test(test_gltf_packed LIBS shadelab_io shadelab_image SOURCES test_gltf_packed.cpp)
+# gltfpack models, and compressed views made by libmeshoptimizer's encoder.
+find_package(meshoptimizer CONFIG REQUIRED)
+shadelab_test(test_gltf_packed LIBS shadelab_io shadelab_image meshoptimizer::meshoptimizer
+              SOURCES test_gltf_packed.cpp)
 shadelab_test(test_scene_writer LIBS shadelab_io shadelab_image SOURCES test_scene_writer.cpp)
 shadelab_test(test_cube_environment LIBS shadelab_io shadelab_image SOURCES test_cube_environment.cpp)
 shadelab_test(test_png_encoder LIBS shadelab_image PkgConfig::OIIO SOURCES test_png_encoder.cpp)

@@ -21,6 +21,8 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include <meshoptimizer.h>
+
 #include "gltf_test_support.h"
 
 namespace sl {
@@ -272,6 +274,122 @@ TEST(GltfPacked, TheFallbackBufferHoldsNoDataToRead) {
   q = p;
   q.json["buffers"][1].erase("extensions"); // then it needs a uri, as any buffer but the GLB's
   EXPECT_TRUE(failsWith(importParts(q), kName, "buffers[1]"));
+}
+
+// ---- every mode and filter, from meshoptimizer's own encoder ------------------------------------
+
+// gltfpack's models use ATTRIBUTES (with OCTAHEDRAL and EXPONENTIAL) and TRIANGLES; the encoder of
+// libmeshoptimizer makes the rest: INDICES and QUATERNION, and OCTAHEDRAL on 16-bit components.
+// Each stream is filtered and compressed here, placed in a fallback buffer without data, read
+// back by the import, and compared with the floats it was made from.
+struct Compressor {
+  Builder b;
+  std::uint64_t fallbackBytes = 0;
+
+  // A view of `count` × `stride` decoded bytes, compressed from `raw` (already filtered).
+  int view(const std::vector<std::uint8_t> &raw, std::size_t count, std::size_t stride,
+           const char *mode, const char *filter) {
+    std::vector<std::uint8_t> packed;
+    if (std::string_view(mode) == "INDICES") {
+      std::vector<std::uint32_t> indices(count);
+      std::memcpy(indices.data(), raw.data(), count * 4);
+      packed.resize(meshopt_encodeIndexSequenceBound(count, 1 << 16));
+      packed.resize(
+          meshopt_encodeIndexSequence(packed.data(), packed.size(), indices.data(), count));
+    } else {
+      packed.resize(meshopt_encodeVertexBufferBound(count, stride));
+      packed.resize(
+          meshopt_encodeVertexBuffer(packed.data(), packed.size(), raw.data(), count, stride));
+    }
+    while (b.bin.size() % 4) b.bin.push_back(0);
+    const std::size_t offset = b.bin.size();
+    b.bin.insert(b.bin.end(), packed.begin(), packed.end());
+    Json v = {{"buffer", 1}, {"byteOffset", fallbackBytes}, {"byteLength", count * stride}};
+    if (std::string_view(mode) == "ATTRIBUTES") v["byteStride"] = stride;
+    v["extensions"]["EXT_meshopt_compression"] = {
+        {"buffer", 0},          {"byteOffset", offset}, {"byteLength", packed.size()},
+        {"byteStride", stride}, {"count", count},       {"mode", mode},
+        {"filter", filter}};
+    fallbackBytes += (count * stride + 3) / 4 * 4;
+    b.doc["bufferViews"].push_back(v);
+    return int(b.doc["bufferViews"].size() - 1);
+  }
+  std::string finish() {
+    b.doc["extensionsUsed"] = {"EXT_meshopt_compression", "KHR_mesh_quantization"};
+    b.doc["extensionsRequired"] = b.doc["extensionsUsed"];
+    Json doc = Json::parse(b.finish());
+    doc["buffers"].push_back({{"byteLength", fallbackBytes},
+                              {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+    return doc.dump();
+  }
+};
+
+template <class T> std::vector<std::uint8_t> bytesOf(const std::vector<T> &v) {
+  std::vector<std::uint8_t> out(v.size() * sizeof(T));
+  std::memcpy(out.data(), v.data(), out.size());
+  return out;
+}
+
+// 16-bit octahedral: steps of 1/32767, measured 3.7e-5 -> about 3 steps. 12-bit quaternions:
+// components over ±1/√2 in steps of 1/2047 of that (3.5e-4), measured 1.8e-4 -> about one step.
+constexpr float kOctError = 1e-4f;
+constexpr float kQuatError = 4e-4f;
+
+TEST(GltfPacked, EncoderMadeViewsDecodeInEveryModeAndFilter) {
+  // A quad with positions far from any grid, normals every way, and "UVs" taken from the x and y
+  // of unit quaternions (whose largest component is positive, so the filter keeps their sign).
+  const std::vector<float> positions = {0.1f,  -2.5f, 3.75f, 1234.5f, 0.001f, -7.0f,
+                                        -0.3f, 6.25f, 1e-3f, 42.0f,   -42.0f, 0.5f};
+  const std::vector<glm::vec3> normals = {
+      glm::normalize(glm::vec3(1, 2, 3)), glm::normalize(glm::vec3(-1, 0.5f, -0.2f)),
+      glm::normalize(glm::vec3(0, -1, 0.01f)), glm::normalize(glm::vec3(0.3f, 0.3f, -1))};
+  const std::vector<glm::vec4> quaternions = {glm::normalize(glm::vec4(0.1f, 0.2f, 0.3f, 0.9f)),
+                                              glm::normalize(glm::vec4(-0.4f, 0.3f, 0.8f, 0.2f)),
+                                              glm::normalize(glm::vec4(0.6f, -0.5f, 0.1f, 0.2f)),
+                                              glm::normalize(glm::vec4(0.2f, 0.7f, -0.3f, 0.1f))};
+  const std::vector<std::uint32_t> indices = {0, 1, 2, 0, 2, 3};
+  constexpr int kExpBits = 16, kOctBits = 16, kQuatBits = 12;
+  std::vector<std::uint32_t> exp(12);
+  meshopt_encodeFilterExp(exp.data(), 4, 12, kExpBits, positions.data());
+  std::vector<std::int16_t> oct(16), quat(16);
+  std::vector<float> n4, q4;
+  for (const glm::vec3 &n : normals) n4.insert(n4.end(), {n.x, n.y, n.z, 0.0f});
+  for (const glm::vec4 &q : quaternions) q4.insert(q4.end(), {q.x, q.y, q.z, q.w});
+  meshopt_encodeFilterOct(oct.data(), 4, 8, kOctBits, n4.data());
+  meshopt_encodeFilterQuat(quat.data(), 4, 8, kQuatBits, q4.data());
+  Compressor c;
+  const int pos =
+      c.b.accessor(c.view(bytesOf(exp), 4, 12, "ATTRIBUTES", "EXPONENTIAL"), 5126, 4, "VEC3");
+  const int nor = c.b.accessor(c.view(bytesOf(oct), 4, 8, "ATTRIBUTES", "OCTAHEDRAL"), 5122, 4,
+                               "VEC3", {{"normalized", true}});
+  const int uv = c.b.accessor(c.view(bytesOf(quat), 4, 8, "ATTRIBUTES", "QUATERNION"), 5122, 4,
+                              "VEC2", {{"normalized", true}});
+  const int ind =
+      c.b.accessor(c.view(bytesOf(indices), 6, 4, "INDICES", "NONE"), 5125, 6, "SCALAR");
+  c.b.meshNode(
+      {{"attributes", {{"POSITION", pos}, {"NORMAL", nor}, {"TEXCOORD_0", uv}}}, {"indices", ind}});
+  Result<GltfModel> r = importText(c.finish());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const Mesh &mesh = onlyMesh(*r);
+  ASSERT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.indices, indices);
+  float position = 0, normal = 0, uvError = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Vertex &v = mesh.vertices[i];
+    // A K-bit mantissa under the exponent of the vertex's largest component (this encoder shares
+    // it across the vector): within 2^-(K-1) of that component's size.
+    const float largest = std::max({std::abs(positions[3 * i]), std::abs(positions[3 * i + 1]),
+                                    std::abs(positions[3 * i + 2])});
+    for (int k = 0; k < 3; ++k)
+      position = std::max(position, std::abs(v.position[k] - positions[3 * i + k]) / largest);
+    normal = std::max(normal, glm::length(v.normal - normals[i]));
+    uvError = std::max(uvError, glm::length(v.uv - glm::vec2(quaternions[i])));
+  }
+  std::printf("relative position error %.3g, normal %.3g, quaternion x, y %.3g\n", position, normal,
+              uvError);
+  EXPECT_LE(position, std::ldexp(1.0f, -(kExpBits - 1)));
+  EXPECT_LE(normal, kOctError);
+  EXPECT_LE(uvError, kQuatError);
 }
 
 // ---- KHR_mesh_quantization's types ----------------------------------------------------------

@@ -412,6 +412,10 @@ TEST(GltfPacked, QuantizedAttributesNeedTheExtensionAndItsTypes) {
   EXPECT_TRUE(failsWith(importParts(q), kName,
                         "NORMAL must be VEC3 of floats or normalized signed bytes or shorts"));
   q = p;
+  q.json["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = 0; // a VEC3
+  EXPECT_TRUE(failsWith(importParts(q), kName,
+                        "TANGENT must be VEC4 of floats or normalized signed bytes or shorts"));
+  q = p;
   q.json["accessors"][0]["normalized"] = false; // NORMAL: bytes, not normalized
   EXPECT_TRUE(failsWith(importParts(q), kName, "accessor 0 is VEC3 of component type 5120"));
 }

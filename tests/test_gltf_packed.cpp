@@ -406,7 +406,8 @@ TEST(GltfPacked, QuantizedAttributesNeedTheExtensionAndItsTypes) {
   q.json["meshes"][0]["primitives"][0]["attributes"].erase("NORMAL");
   EXPECT_TRUE(failsWith(importParts(q), kName,
                         "attributes.POSITION: POSITION must be VEC3 of floats (5126), accessor 1 "
-                        "is VEC3 of component type 5123"));
+                        "is VEC3 of component type 5123 (the file does not use "
+                        "KHR_mesh_quantization)"));
   q = p;
   q.json["accessors"][0]["componentType"] = 5121; // NORMAL: unsigned bytes
   EXPECT_TRUE(failsWith(importParts(q), kName,

@@ -139,11 +139,13 @@ void checkAttributeType(const Node &attribute, const Json &accessor, std::string
   const bool signedNormalized = (component == kByte || component == kShort) && normalized;
   auto expect = [&](bool ok, std::string_view what) {
     if (!ok)
-      failAt(attribute, fmt::format("{} must be {}, accessor {} is {} of component type {}{}", name,
-                                    what, attribute->get<std::uint64_t>(), type, component,
-                                    normalized ? " (normalized)" : ""));
+      failAt(
+          attribute,
+          fmt::format("{} must be {}, accessor {} is {} of component type {}{}{}", name, what,
+                      attribute->get<std::uint64_t>(), type, component,
+                      normalized ? " (normalized)" : "",
+                      !quantized && small ? " (the file does not use KHR_mesh_quantization)" : ""));
   };
-  const std::string_view withQuantization = quantized ? "" : " (others need KHR_mesh_quantization)";
   if (name == "POSITION")
     expect(type == "VEC3" && (component == kFloat || (quantized && small)),
            quantized ? "VEC3 of floats, bytes or shorts" : "VEC3 of floats (5126)");
@@ -154,8 +156,7 @@ void checkAttributeType(const Node &attribute, const Json &accessor, std::string
                        quantized ? " or normalized signed bytes or shorts" : " (5126)"));
   if (name.rfind("TEXCOORD_", 0) == 0)
     expect(type == "VEC2" && (component == kFloat || (small && (quantized || normalized))),
-           fmt::format("VEC2 of floats or {}bytes or shorts{}", quantized ? "" : "normalized ",
-                       withQuantization));
+           fmt::format("VEC2 of floats or {}bytes or shorts", quantized ? "" : "normalized "));
 }
 
 bool usesExtension(const Node &root, std::string_view name) {

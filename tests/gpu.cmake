@@ -95,3 +95,10 @@ add_dependencies(test_gpu_shadows shadelab_shaders)
 shadelab_test(test_feature_matrix LIBS shadelab_render shadelab_image
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_feature_matrix.cpp)
 add_dependencies(test_feature_matrix shadelab_shaders)
+
+# Ranges and the light threshold (issue 18): the header against closed forms, the loader and the
+# writer, and `shadelab check` / `--explain` on a ranged scene.
+shadelab_test(test_light_reach LIBS shadelab_io shadelab_shading fmt::fmt
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_light_reach.cpp)
+target_compile_definitions(test_light_reach PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_light_reach shadelab shadelab_shaders)

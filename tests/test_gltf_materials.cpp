@@ -88,11 +88,13 @@ TEST(GltfImport, LightsAreConvertedAndPlacedByTheirNodes) {
   EXPECT_EQ(point.diffuse, glm::vec3(2, 1, 0));
   EXPECT_EQ(point.specular, point.diffuse);
   EXPECT_EQ(point.ambient, glm::vec3(0.0f));
+  EXPECT_EQ(point.range, 10.0f) << "glTF's range, as given";
   EXPECT_EQ(point.attenuation, glm::vec3(0, 0, 1));
   EXPECT_EQ(point.name, "light 0");
   const Light &spot = r->scene.lights[1];
   EXPECT_EQ(spot.type, LightType::Spot);
   EXPECT_EQ(spot.name, "torch");
+  EXPECT_EQ(spot.range, 0.0f) << "no range: none";
   EXPECT_NEAR(spot.cutoffDegrees, 45.0f, 1e-4f);
   EXPECT_NEAR(spot.direction.y, -1.0f, 1e-6f);
   // The exponent matches glTF's falloff halfway between the cones (22.5°).
@@ -256,7 +258,7 @@ TEST(GltfImport, OtherIgnoredInputsWarnOnceEach) {
                     {{"mesh", 0}, {"translation", {2, 0, 0}}}};
   b.doc["scenes"] = {{{"nodes", {0, 1, 2}}}};
   b.doc["extensions"] = {
-      {"KHR_lights_punctual", {{"lights", {{{"type", "point"}, {"range", 5.0}}}}}}};
+      {"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"range", 5.0}}}}}}};
   b.doc["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_clearcoat"};
   Result<GltfModel> r = importText(b.finish());
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -268,7 +270,7 @@ TEST(GltfImport, OtherIgnoredInputsWarnOnceEach) {
       "magFilter ignored (the base colour texture is magnified with its minFilter's filter): "
       "material 'm' (0)",
       "COLOR_n ignored (vertex colours are not drawn): mesh 'quad' (0)",
-      "range ignored (lights keep the inverse-square falloff without a cut-off): "
+      "range ignored (a directional light has no distance to cut off): "
       "KHR_lights_punctual lights[0]",
       "extension 'KHR_materials_clearcoat' is used but not read: what it adds is ignored"};
   EXPECT_EQ(r->warnings, expected); // the mesh under two nodes is named once

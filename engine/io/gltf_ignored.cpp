@@ -80,8 +80,8 @@ void noteMeshesAndLights(const tinygltf::Model &model, std::vector<Ignored> &lis
         if (attribute.rfind("COLOR_", 0) == 0)
           note(list, "COLOR_n", "(vertex colours are not drawn)", meshLabel(model, int(i)));
   for (std::size_t i = 0; i < model.lights.size(); ++i)
-    if (model.lights[i].range > 0.0)
-      note(list, "range", "(lights keep the inverse-square falloff without a cut-off)",
+    if (model.lights[i].range > 0.0 && model.lights[i].type == "directional")
+      note(list, "range", "(a directional light has no distance to cut off)",
            model.lights[i].name.empty()
                ? fmt::format("KHR_lights_punctual lights[{}]", i)
                : fmt::format("light {} ({})", nameForMessage(model.lights[i].name), i));

@@ -226,6 +226,9 @@ void importLight(Converter &cv, int nodeIndex, const glm::dmat4 &world) {
   } else {
     light.type = LightType::Point;
   }
+  // glTF's range (point and spot; 0: none), unscaled by the node as the extension says of every
+  // light property but the placement, and its window is the one lighting.h applies.
+  if (light.type != LightType::Directional) light.range = float(l.range);
   cv.out.scene.lights.push_back(std::move(light));
 }
 

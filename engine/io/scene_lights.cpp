@@ -16,11 +16,12 @@ constexpr std::array kLightTypes = {LightType::Ambient, LightType::Directional, 
 constexpr std::string_view kAmbientLightFields[] = {"name", "type", "ambient"};
 constexpr std::string_view kDirectionalLightFields[] = {
     "name", "type", "ambient", "diffuse", "specular", "direction", "shadows"};
-constexpr std::string_view kPointLightFields[] = {"name",     "type",     "ambient",     "diffuse",
-                                                  "specular", "position", "attenuation", "shadows"};
+constexpr std::string_view kPointLightFields[] = {"name",        "type",     "ambient",
+                                                  "diffuse",     "specular", "position",
+                                                  "attenuation", "range",    "shadows"};
 constexpr std::string_view kSpotLightFields[] = {"name",     "type",     "ambient",   "diffuse",
                                                  "specular", "position", "direction", "attenuation",
-                                                 "cutoff",   "exponent", "shadows"};
+                                                 "range",    "cutoff",   "exponent",  "shadows"};
 constexpr std::string_view kShadowFields[] = {"resolution", "bias", "slope_bias", "pcf",
                                               "normal_offset"};
 
@@ -90,6 +91,7 @@ Light readLight(const JsonNode &n) {
     light.cutoffDegrees = float(cutoff);
   }
   if (const JsonNode f = member(n, "exponent")) light.exponent = readFloatAtLeast(f, 0.0);
+  if (const JsonNode f = member(n, "range")) light.range = readPositive(f);
   if (const JsonNode f = member(n, "shadows")) light.shadows = readShadows(f);
   return light;
 }

@@ -26,7 +26,7 @@ constexpr std::string_view kSceneFields[] = {"comment",   "camera",  "output",  
 constexpr std::string_view kCameraFields[] = {"position", "target", "up",           "fov_y",
                                               "near",     "far",    "orthographic", "height"};
 constexpr std::string_view kOutputFields[] = {"width",   "height",   "shading", "background",
-                                              "samples", "exposure", "tonemap"};
+                                              "samples", "exposure", "tonemap", "light_threshold"};
 
 // In double, relative to the magnitudes involved, so that a view direction lost to float
 // rounding is caught too.
@@ -85,6 +85,12 @@ Output readOutput(const JsonNode &n) {
   }
   if (const JsonNode f = member(n, "exposure")) output.exposure = readExposure(f);
   if (const JsonNode f = member(n, "tonemap")) output.tonemap = readTonemap(f);
+  if (const JsonNode f = member(n, "light_threshold")) {
+    // Above 1 a light would be skipped even where it alone lights a surface fully: no use.
+    output.lightThreshold = readFloatAtLeast(f, 0.0);
+    if (!(readNumber(f) <= 1.0))
+      failAt(f, fmt::format("must be in [0, 1] (a radiance per channel), got {}", readNumber(f)));
+  }
   return output;
 }
 

@@ -109,6 +109,7 @@ Json outputJson(const Output &o) {
   // Written only when set, so that scenes without a display transform are written as before.
   if (o.exposure != 0.0f) j["exposure"] = number(o.exposure);
   if (o.tonemap != Tonemap::None) j["tonemap"] = toString(o.tonemap);
+  if (o.lightThreshold != 0.0f) j["light_threshold"] = number(o.lightThreshold);
   return j;
 }
 
@@ -124,6 +125,7 @@ Json lightJson(const Light &l) {
   if (l.type != LightType::Directional) j["position"] = vec(l.position);
   if (l.type != LightType::Point) j["direction"] = direction(l.direction);
   if (l.type != LightType::Directional) j["attenuation"] = vec(l.attenuation);
+  if (l.range > 0.0f) j["range"] = number(l.range);
   if (l.type == LightType::Spot) {
     j["cutoff"] = number(l.cutoffDegrees);
     j["exponent"] = number(l.exponent);

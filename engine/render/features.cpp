@@ -13,6 +13,10 @@ SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> ov
     if ((l.type == LightType::Point || l.type == LightType::Spot) &&
         !(l.attenuation == glm::vec3(1.0f, 0.0f, 0.0f)))
       ++f.attenuatedLights;
+  for (const Light &l : scene.lights)
+    if ((l.type == LightType::Point || l.type == LightType::Spot) && l.range > 0.0f)
+      ++f.rangedLights;
+  f.lightThreshold = scene.output.lightThreshold;
   for (const Object &o : scene.objects) {
     ++f.objects[std::size_t(effectiveShading(scene, o, override))];
     const Material &m = scene.materials.at(o.material);
@@ -58,6 +62,11 @@ std::string describeFeatures(const SceneFeatures &f) {
   s += fmt::format("lights: {} ambient, {} directional, {} point, {} spot ({} attenuated)\n",
                    f.lights.ambient, f.lights.directional, f.lights.point, f.lights.spot,
                    f.attenuatedLights);
+  s += f.rangedLights || f.lightThreshold > 0.0f
+           ? fmt::format("light reach: {} ranged light(s), threshold {} (the range window and the "
+                         "threshold test compiled in)\n",
+                         f.rangedLights, f.lightThreshold)
+           : std::string("light reach: no ranges, no threshold (no code for them)\n");
   s += fmt::format("objects: {} ({} flat, {} gouraud, {} phong; {} with Blinn specular)\n", total,
                    f.objects[0], f.objects[1], f.objects[2], f.blinnObjects);
   s += fmt::format("samples per pixel: {}\n", f.samples);

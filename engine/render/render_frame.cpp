@@ -51,7 +51,8 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
           .shininess = kind == PipelineKind::Constant || shininessAtRunTime(d, scene, o)
                            ? gpu::kShininessAtRunTime
                            : shading::compiledShininess(gpu::materialShininess(d.material)),
-          .display = displayCurve(scene.output, !eightBitTarget(format))};
+          .display = displayCurve(scene.output, !eightBitTarget(format)),
+          .reach = kind != PipelineKind::Constant && usesLightReach(scene)};
 }
 
 // Every object's depth from each shadow view, into that view's layer of the shadow-map array.

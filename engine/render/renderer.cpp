@@ -60,7 +60,8 @@ std::vector<SpecConstant> specialization(const PipelineVariantKey &k) {
           {std::uint32_t(gpu::kSpecProxy), k.proxy},
           {std::uint32_t(gpu::kSpecShadows), k.shadowLights},
           {std::uint32_t(gpu::kSpecShininess), k.shininess},
-          {std::uint32_t(gpu::kSpecDisplay), k.display}};
+          {std::uint32_t(gpu::kSpecDisplay), k.display},
+          {std::uint32_t(gpu::kSpecLightReach), k.reach ? 1u : 0u}};
 }
 
 // The module of `file` that the key's pipeline uses: the production one, or for naive bits the
@@ -86,7 +87,7 @@ std::string variantName(const PipelineVariantKey &k, const char *suffix) {
   constexpr const char *displays[] = {"", " display-none", " reinhard", " aces", " neutral"};
   if (k.kind == PipelineKind::Shadow) return "shadow (depth only)";
   return fmt::format(
-      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
+      "{}{} a{} d{} p{} s{} {}{}{}{}{}{}{}{}{}", toString(k.kind), suffix, k.lights.ambient,
       k.lights.directional, k.lights.point, k.lights.spot,
       k.specular == SpecularModel::Blinn ? "blinn" : "phong",
       k.shininess != gpu::kShininessAtRunTime ? fmt::format(" alpha{}", k.shininess) : "",
@@ -95,7 +96,7 @@ std::string variantName(const PipelineVariantKey &k, const char *suffix) {
       k.texture == gpu::kTextureMesh    ? " textured"
       : k.texture == gpu::kTextureProxy ? fmt::format(" mapped-{}", proxies[k.proxy % 4])
                                         : "",
-      k.shadowLights ? " shadows" : "", displays[k.display % 5]);
+      k.shadowLights ? " shadows" : "", k.reach ? " reach" : "", displays[k.display % 5]);
 }
 
 } // namespace

@@ -56,11 +56,13 @@ struct PipelineVariantKey {
   // kSpecDisplay: the display transform of an 8-bit target (shading/display.h displayCurve);
   // gpu::kDisplayLinear compiles none in.
   std::uint32_t display = gpu::kDisplayLinear;
+  // kSpecLightReach: ranges and the light threshold compiled in (shading/pack.h usesLightReach).
+  bool reach = false;
   bool operator<(const PipelineVariantKey &o) const {
     auto t = [](const PipelineVariantKey &k) {
       return std::tuple(k.kind, k.lights.ambient, k.lights.directional, k.lights.point,
                         k.lights.spot, k.specular, k.colorFormat, k.naive, k.samples, k.environment,
-                        k.texture, k.proxy, k.shadowLights, k.shininess, k.display);
+                        k.texture, k.proxy, k.shadowLights, k.shininess, k.display, k.reach);
     };
     return t(*this) < t(o);
   }

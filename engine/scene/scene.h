@@ -72,7 +72,10 @@ struct Light {
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f}; // a, b, c of 1/(a + b·d + c·d²); a,b,c ≥ 0, sum > 0
   float cutoffDegrees = 45.0f;             // spot: half-angle of the cone, in [0, 180]
   float exponent = 0.0f;                   // spot: cos^e falloff inside the cone, ≥ 0
-  LightShadows shadows;                    // directional, point, spot
+  // point, spot: no contribution at or beyond this distance (> 0; 0 = no range): f(d) is
+  // multiplied by clamp(1 − (d/range)⁴, 0, 1)² (lighting.h rangeWindow, glTF's window)
+  float range = 0.0f;
+  LightShadows shadows; // directional, point, spot
   bool operator==(const Light &) const = default;
 };
 
@@ -256,6 +259,10 @@ struct Output {
   // then the curve, then sRGB. Float images (EXR, HDR, PFM) keep the linear values.
   float exposure = 0.0f; // stops, in [-kMaxExposureStops, kMaxExposureStops]
   Tonemap tonemap = Tonemap::None;
+  // ε of output.light_threshold: a point or spot light is skipped wherever
+  // f(d)·max over channels of (Id + Is) < ε, which changes any channel by less than ε per skipped
+  // light for kd, ks ≤ 1 (docs/scene-format.md). 0: every light everywhere (exact).
+  float lightThreshold = 0.0f;
   bool operator==(const Output &) const = default;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sl {
 
@@ -29,7 +30,32 @@ LightCounts countLights(const Scene &scene) {
   return c;
 }
 
-gpu::GpuLight packLight(const Light &light) {
+namespace {
+
+bool isLocal(const Light &light) {
+  return light.type == LightType::Point || light.type == LightType::Spot;
+}
+
+// ε over the light's brightest channel of Id + Is: below that f the light adds less than ε to
+// every channel (kd, ks, l·n, the specular factor, the spot and shadow factors are all ≤ 1).
+// A light with no diffuse or specular colour adds nothing anywhere: it is always skipped.
+float leastFactor(const Light &light, float threshold) {
+  if (threshold <= 0.0f || !isLocal(light)) return 0.0f;
+  const glm::vec3 reach = light.diffuse + light.specular;
+  const float brightest = std::max(reach.x, std::max(reach.y, reach.z));
+  return brightest > 0.0f ? threshold / brightest : std::numeric_limits<float>::max();
+}
+
+} // namespace
+
+bool usesLightReach(const Scene &scene) {
+  if (scene.output.lightThreshold > 0.0f) return true;
+  for (const Light &l : scene.lights)
+    if (isLocal(l) && l.range > 0.0f) return true;
+  return false;
+}
+
+gpu::GpuLight packLight(const Light &light, float threshold) {
   gpu::GpuLight g{};
   g.position = glm::vec4(light.position, 0.0f);
   g.direction = glm::vec4(light.direction, 0.0f);
@@ -42,6 +68,7 @@ gpu::GpuLight packLight(const Light &light) {
   const float cosCutoff = light.cutoffDegrees >= 180.0f
                               ? -2.0f
                               : float(std::cos(double(light.cutoffDegrees) * M_PI / 180.0));
+  g = gpu::withLightReach(g, isLocal(light) ? light.range : 0.0f, leastFactor(light, threshold));
   return gpu::withLightSpot(g, cosCutoff, light.exponent);
 }
 
@@ -85,8 +112,8 @@ gpu::GpuFrame packFrame(const Scene &scene, const glm::mat4 &viewProj) {
   std::uint32_t next = 0;
   for (std::uint32_t index : packedLightOrder(scene)) {
     if (next >= gpu::kMaxLights) break;
-    f.lights[next] =
-        gpu::withLightShadowView(packLight(scene.lights[index]), shadows.firstView[next]);
+    f.lights[next] = gpu::withLightShadowView(
+        packLight(scene.lights[index], scene.output.lightThreshold), shadows.firstView[next]);
     ++next;
   }
   return f;

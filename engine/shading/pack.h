@@ -21,7 +21,11 @@ struct LightCounts {
 
 LightCounts countLights(const Scene &scene);
 
-gpu::GpuLight packLight(const Light &light);
+// `threshold`: the scene's output.light_threshold ε, which sets the light's least factor.
+gpu::GpuLight packLight(const Light &light, float threshold = 0.0f);
+
+// Whether the scene's pipelines need the range window or the threshold (kSpecLightReach).
+bool usesLightReach(const Scene &scene);
 gpu::GpuMaterial packMaterial(const Material &material);
 
 // A texture's scale, rotation and offset as GpuObject's uvRow0 and uvRow1 (KHR_texture_transform:

@@ -40,6 +40,8 @@ void lightControls(Light &l, char &on) {
     if (ImGui::DragFloat3("attenuation a b c", glm::value_ptr(a), 0.005f, 0.0f, 100.0f) &&
         a.x >= 0 && a.y >= 0 && a.z >= 0 && a.x + a.y + a.z > 0)
       l.attenuation = a; // a, b, c >= 0 with a positive sum (docs/scene-format.md)
+    ImGui::DragFloat("range (0: none)", &l.range, 0.05f, 0.0f, 1e6f);
+    l.range = std::max(l.range, 0.0f); // ctrl+click typing
   }
   if (l.type == LightType::Spot) {
     ImGui::SliderFloat("cutoff (deg)", &l.cutoffDegrees, 0.0f, 180.0f);
@@ -165,7 +167,11 @@ void buildPanel(PanelState &s, bool visible) {
     displayControls(s.scene->output);
     if (!s.features.empty() && ImGui::CollapsingHeader("effects and passes"))
       ImGui::TextUnformatted(s.features.c_str());
-    if (ImGui::CollapsingHeader("lights", ImGuiTreeNodeFlags_DefaultOpen))
+    if (ImGui::CollapsingHeader("lights", ImGuiTreeNodeFlags_DefaultOpen)) {
+      // output.light_threshold ε: each skipped light changes a channel by less than ε.
+      float &epsilon = s.scene->output.lightThreshold;
+      ImGui::SliderFloat("light threshold", &epsilon, 0.0f, 0.1f, "%.4f");
+      epsilon = std::clamp(epsilon, 0.0f, 1.0f);
       for (std::size_t i = 0; i < s.scene->lights.size(); ++i) {
         Light &l = s.scene->lights[i];
         ImGui::PushID(int(i));
@@ -177,6 +183,7 @@ void buildPanel(PanelState &s, bool visible) {
         }
         ImGui::PopID();
       }
+    }
     if (ImGui::CollapsingHeader("materials", ImGuiTreeNodeFlags_DefaultOpen))
       for (std::size_t i = 0; i < s.scene->materials.size(); ++i) {
         Material &m = s.scene->materials[i];

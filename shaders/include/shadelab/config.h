@@ -91,6 +91,11 @@ const uint kDisplayReinhard = 2u; // c / (1 + c) per channel
 const uint kDisplayAces = 3u;     // Narkowicz's fit of the ACES RRT+ODT
 const uint kDisplayNeutral = 4u;  // Khronos PBR Neutral
 
+// 1: some point or spot light has a range, or output.light_threshold is above 0, so
+// attenuationFactor (lighting.h) applies the range window and the threshold; 0 compiles neither
+// in (a scene that uses neither pays nothing for them).
+const int kSpecLightReach = 12;
+
 // Workgroup size of the flat-shading compute pass (one invocation per triangle).
 const uint kFlatWorkgroupSize = 64u;
 

@@ -30,6 +30,9 @@ bool castsShadows(uint i) {
   return i < 31u ? ((shadowLights >> i) & 1u) != 0u : (shadowLights & kShadowLightsBeyond) != 0u;
 }
 
+// Ranges and the light threshold (config.h kSpecLightReach): compiled in only where used.
+layout(constant_id = kSpecLightReach) const uint lightReach = 0u;
+
 layout(set = 0, binding = kBindingFrame, std140) uniform FrameBlock { GpuFrame frame; };
 
 // The display transform of an 8-bit target (config.h kDisplay*): with kDisplayLinear (every float
@@ -71,6 +74,7 @@ layout(push_constant) uniform PushBlock { GpuDrawConstants push; };
 #define SL_SPECULAR_MODEL(m) specularModel
 #define SL_SHININESS(m) shininessConstant
 #define SL_LIGHTS_ARGS
+#define SL_LIGHT_REACH (lightReach != 0u)
 #define SL_SHADOW(i, p, n, l, ndotl, d) (castsShadows(i) ? shadowVisibility(i, p, n, ndotl) : 1.0)
 #include "shadelab/shadow.glsl"
 #define SL_ENVIRONMENT frame.environment

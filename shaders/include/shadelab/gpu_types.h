@@ -25,7 +25,9 @@ struct GpuLight {
   vec4 ambient;  // rgb: Ia; w: spot exponent e (cos^e falloff inside the cone; 0 = none)
   vec4 diffuse;  // rgb: Id; w: attenuation b
   vec4 specular; // rgb: Is; w: attenuation c
-  vec4 shadow;   // x: 1 + the light's first shadow view (0: no shadows); yzw: unused
+  vec4 shadow;   // x: 1 + the light's first shadow view (0: no shadows); y: range (point, spot;
+                 // 0: none); z: the least f that counts (output.light_threshold ε over the
+                 // light's brightest channel of Id + Is; 0: every f); w: unused
 };
 
 // (a, b, c) of the attenuation f = 1/(a + b·d + c·d²) (point and spot lights).
@@ -36,6 +38,11 @@ SL_FN real lightCosCutoff(GpuLight l) { return l.direction.w; }
 SL_FN real lightSpotExponent(GpuLight l) { return l.ambient.w; }
 // The light's first shadow view (its index in GpuShadowView[kMaxShadowViews]); −1: no shadows.
 SL_FN int lightShadowView(GpuLight l) { return int(l.shadow.x) - 1; }
+// A point or spot light's range: no contribution at or beyond it (lighting.h rangeWindow); 0: none.
+SL_FN real lightRange(GpuLight l) { return l.shadow.y; }
+// The least attenuation f(d) (range window included) at which the light counts: below it the
+// light is skipped (lighting.h attenuationFactor); 0 skips nothing.
+SL_FN real lightMinFactor(GpuLight l) { return l.shadow.z; }
 
 SL_FN GpuLight withLightAttenuation(GpuLight l, vec3 abc) {
   l.position.w = abc.x;
@@ -46,6 +53,11 @@ SL_FN GpuLight withLightAttenuation(GpuLight l, vec3 abc) {
 SL_FN GpuLight withLightSpot(GpuLight l, real cosCutoff, real exponent) {
   l.direction.w = cosCutoff;
   l.ambient.w = exponent;
+  return l;
+}
+SL_FN GpuLight withLightReach(GpuLight l, real range, real minFactor) {
+  l.shadow.y = range;
+  l.shadow.z = minFactor;
   return l;
 }
 SL_FN GpuLight withLightShadowView(GpuLight l, int firstView) {

@@ -34,12 +34,17 @@
 //                      normal n, from unit direction l at distance d (0: directional): the shadow
 //                      map test on the GPU (shadow.glsl), a shadow ray in the exact reference.
 //                      1 when not defined.
+//   SL_LIGHT_REACH     whether attenuationFactor applies ranges and the threshold (a
+//                      specialization constant on the GPU, kSpecLightReach); true when not defined
 #ifndef SL_FN
 #define SL_FN
 #define real float
 #endif
 #ifndef SL_SHADOW
 #define SL_SHADOW(i, p, n, l, ndotl, d) real(1)
+#endif
+#ifndef SL_LIGHT_REACH
+#define SL_LIGHT_REACH true
 #endif
 #include "shadelab/guards.h"
 
@@ -58,10 +63,26 @@ SL_FN real specularBase(uint model, vec3 n, vec3 l, vec3 o, real ndotl, real ndo
                                  : real(2) * ndotl * ndoto - dot(l, o);
 }
 
-// f = 1/(a + b·d + c·d²), the denominator clamped away from 0 (a = b = 0 at d → 0).
+// The window KHR_lights_punctual recommends for a light's range r: clamp(1 − (d/r)⁴, 0, 1)²,
+// 0 at and beyond r, with zero slope there (no visible edge); 1 without a range (r = 0).
+SL_FN real rangeWindow(real range, real d) {
+  real q = d / max(range, real(1e-30));
+  q = q * q;
+  real w = clamp(real(1) - q * q, real(0), real(1));
+  return range > real(0) ? w * w : real(1);
+}
+
+// f = 1/(a + b·d + c·d²), the denominator clamped away from 0 (a = b = 0 at d → 0), times the
+// range window, and 0 where that is below the light's least factor (output.light_threshold:
+// there the light adds less than ε to any channel, for any kd, ks ≤ 1). Selects, no branch.
 SL_FN real attenuationFactor(GpuLight light, real d) {
   vec3 k = lightAttenuation(light);
-  return real(1) / clampAttenuationDenominator(k.x + d * (k.y + d * k.z));
+  real f = real(1) / clampAttenuationDenominator(k.x + d * (k.y + d * k.z));
+  if (SL_LIGHT_REACH) {
+    f *= rangeWindow(lightRange(light), d);
+    f = f < lightMinFactor(light) ? real(0) : f;
+  }
+  return f;
 }
 
 // Spot factor for the unit direction l towards the light: 0 outside the cone (hard cutoff at

@@ -132,3 +132,10 @@ target_compile_definitions(test_install PRIVATE SHADELAB_EXE="$<TARGET_FILE:shad
   SHADELAB_CMAKE="${CMAKE_COMMAND}" SHADELAB_CPACK="${CMAKE_CPACK_COMMAND}"
   SHADELAB_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_install shadelab shadelab_shaders)
+
+# Ranges and the light threshold (issue 18): the header against closed forms, the loader and the
+# writer, and `shadelab check` / `--explain` on a ranged scene.
+shadelab_test(test_light_reach LIBS shadelab_io shadelab_shading fmt::fmt
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_light_reach.cpp)
+target_compile_definitions(test_light_reach PRIVATE SHADELAB_EXE="$<TARGET_FILE:shadelab>")
+add_dependencies(test_light_reach shadelab shadelab_shaders)

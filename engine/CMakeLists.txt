@@ -9,7 +9,8 @@
 #   LIBS          other libraries its headers need (PUBLIC)
 #   PRIVATE_LIBS  libraries only its sources use
 # Every layer exports engine/ as its include root (`#include "scene/scene.h"`). A layer without
-# sources is an INTERFACE library.
+# sources is an INTERFACE library. Every layer is position-independent code: the Python module
+# (python/) links them into a shared object.
 function(shadelab_layer name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LAYERS;LIBS;PRIVATE_LIBS" ${ARGN})
   set(target shadelab_${name})
@@ -17,6 +18,7 @@ function(shadelab_layer name)
   if(ARG_SOURCES)
     list(TRANSFORM ARG_SOURCES PREPEND ${name}/)
     add_library(${target} STATIC ${ARG_SOURCES})
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${target} PUBLIC ${layer_targets} ${ARG_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
   else()
@@ -39,9 +41,11 @@ target_include_directories(shadelab_abi INTERFACE ${PROJECT_SOURCE_DIR}/shaders/
 # 8-bit PNGs go through our own encoder on libdeflate (image/png_encoder.h says why), every PNG
 # read through libpng with our error handler (image/png_decoder.h says why) and PFMs through our
 # writer (image/pfm.h: Debian 12's OpenImageIO reads PFM but cannot write it); every other format
-# through OpenImageIO. Image metrics (RMSE, PSNR, masks) live here too.
-shadelab_layer(image SOURCES image_io.cpp metrics.cpp pfm.cpp png_decoder.cpp png_encoder.cpp
-               LAYERS core PRIVATE_LIBS PkgConfig::OIIO PkgConfig::DEFLATE PkgConfig::PNG)
+# through OpenImageIO. Image metrics (RMSE, PSNR, masks) and `compare`'s report live here too.
+shadelab_layer(image
+  SOURCES image_io.cpp metrics.cpp compare_report.cpp pfm.cpp png_decoder.cpp png_encoder.cpp
+  LAYERS core LIBS nlohmann_json::nlohmann_json
+  PRIVATE_LIBS PkgConfig::OIIO PkgConfig::DEFLATE PkgConfig::PNG)
 # The row filters vectorise at -O3: GCC 12's -O2 ("very cheap") cost model rejects their loops.
 set_source_files_properties(image/png_encoder.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
@@ -91,8 +95,8 @@ shadelab_layer(gpu
 
 # Passes and pipelines: a scene uploaded, a frame rendered, the GPU session every command uses.
 shadelab_layer(render
-  SOURCES features.cpp gpu_scene.cpp gpu_session.cpp render_frame.cpp renderer.cpp scene_reuse.cpp
-          scene_textures.cpp
+  SOURCES features.cpp gpu_scene.cpp gpu_session.cpp output_limits.cpp render_frame.cpp renderer.cpp
+          scene_reuse.cpp scene_textures.cpp
   LAYERS gpu shading)
 add_dependencies(shadelab_render shadelab_shaders)
 

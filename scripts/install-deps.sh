@@ -20,6 +20,8 @@ packages=(
   libgtest-dev xvfb xauth
   # plots for the benchmark reports
   python3 python3-matplotlib python3-numpy
+  # the Python module (python/) and its tests
+  python3-dev pybind11-dev python3-pytest python3-openimageio
 )
 
 missing=()

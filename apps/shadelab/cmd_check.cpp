@@ -60,12 +60,7 @@ struct CheckTally {
 void checkOne(GpuSession &s, const CheckCommandOptions &o, const std::string &path,
               const Scene &scene, std::optional<ShadingMethod> only, CheckTally &tally) {
   const HardCase *hardCase = findHardCase(path);
-  CheckOptions options = hardCase ? hardCase->options : defaultCheckOptions(scene);
-  if (only) options.methods = {*only};
-  if (o.tolerance) {
-    options.tolerance = *o.tolerance;
-    options.addPowTolerance = false;
-  }
+  CheckOptions options = checkOptionsFor(hardCase, scene, only, o.tolerance);
   options.naive = o.naive;
   options.keepImages = !o.diffDir.empty();
   const CheckResult result = checkScene(s, scene, options);

@@ -5,14 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <string>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "apps/shadelab/commands.h"
-#include "core/text.h"
+#include "image/compare_report.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
 
@@ -32,42 +30,6 @@ struct CompareCommandOptions {
   CLI::Option *maxErrorOption = nullptr; // given or not: a gate only when asked for
   CLI::Option *heatmapMaxOption = nullptr;
 };
-
-CompareMask parseMask(const std::string &name) {
-  if (name == "both") return CompareMask::BothCovered;
-  if (name == "a") return CompareMask::ACovered;
-  if (name == "b") return CompareMask::BCovered;
-  return CompareMask::All; // CLI11 has already rejected anything else
-}
-
-// OpenImageIO's messages can span lines; the CLI promises one.
-std::string oneLine(const std::string &message) { return sl::oneLine(message, {.breaks = "\n\r"}); }
-
-Result<ImageFile> readInput(const std::string &path, bool linear) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return Error{fmt::format("{}: no such file", path)};
-  if (std::filesystem::is_directory(path, ec)) return Error{fmt::format("{}: is a folder", path)};
-  Result<ImageFile> image = readImageFile(path, linear);
-  if (!image) return Error{oneLine(image.error().message)};
-  return image;
-}
-
-// Whose alpha is coverage: "both" (each file its own); "a" or "b" when the other file has no alpha
-// channel (.hdr, .pfm, 8-bit) and takes that coverage (image/metrics.h adoptCoverage), so that its
-// placeholder alpha of 1 does not make every background pixel a mismatch; "none" when neither has
-// one (every pixel then counts as covered). Coverage mismatches are only counted for "both".
-std::string shareCoverage(ImageFile &a, ImageFile &b) {
-  if (a.hasAlpha && b.hasAlpha) return "both";
-  if (a.hasAlpha) {
-    adoptCoverage(b.image, a.image);
-    return "a";
-  }
-  if (b.hasAlpha) {
-    adoptCoverage(a.image, b.image);
-    return "b";
-  }
-  return "none";
-}
 
 std::string coverageLine(const CompareCommandOptions &o, const std::string &from,
                          const ImageMetrics &m) {
@@ -94,56 +56,28 @@ void printText(const CompareCommandOptions &o, const ImageF &a, const ImageMetri
   std::printf("non-finite: %zu pixels\n", m.nonFinite);
 }
 
-void printJson(const CompareCommandOptions &o, const ImageF &a, const ImageMetrics &m,
-               const std::string &coverageFrom, bool gate, bool passed) {
-  nlohmann::ordered_json j;
-  j["a"] = o.a;
-  j["b"] = o.b;
-  j["width"] = a.width;
-  j["height"] = a.height;
-  j["mask"] = o.mask;
-  j["peak"] = o.peak;
-  j["compared"] = m.compared;
-  j["rmse"] = m.rmse;
-  // JSON has no infinity: null stands for +inf (no error).
-  j["psnr"] = std::isinf(m.psnr) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(m.psnr);
-  j["max_abs"] = m.maxAbs;
-  j["worst_x"] = m.worstX;
-  j["worst_y"] = m.worstY;
-  j["p99"] = m.p99;
-  // null: not available, a file had no alpha channel (coverage_from says whose coverage was used).
-  j["coverage_mismatch"] = coverageFrom == "both" ? nlohmann::ordered_json(m.coverageMismatch)
-                                                  : nlohmann::ordered_json(nullptr);
-  j["coverage_from"] = coverageFrom;
-  j["non_finite"] = m.nonFinite;
-  if (gate) {
-    j["max_error"] = o.maxError;
-    j["within_max_error"] = passed;
-  }
-  std::printf("%s\n", j.dump(2).c_str());
-}
-
 int runCompare(const CompareCommandOptions &o) {
   if (!o.heatmap.empty())
     if (Result<void> ok = checkOutputPath(o.heatmap); !ok) return fail(ok.error().message);
-  Result<ImageFile> fileA = readInput(o.a, o.linear);
+  Result<ImageFile> fileA = readCompareInput(o.a, o.linear);
   if (!fileA) return fail(fileA.error().message);
-  Result<ImageFile> fileB = readInput(o.b, o.linear);
+  Result<ImageFile> fileB = readCompareInput(o.b, o.linear);
   if (!fileB) return fail(fileB.error().message);
-  const std::string coverageFrom = shareCoverage(*fileA, *fileB);
+  Result<CompareReport> compared = compareImageFiles(*fileA, *fileB, o.mask, o.peak);
+  if (!compared) return fail(fmt::format("{} vs {}: {}", o.a, o.b, compared.error().message));
+  CompareReport &report = *compared;
+  report.a = o.a;
+  report.b = o.b;
   const ImageF *a = &fileA->image, *b = &fileB->image;
-  Result<ImageMetrics> metrics = compareImages(*a, *b, parseMask(o.mask), o.peak);
-  if (!metrics) return fail(fmt::format("{} vs {}: {}", o.a, o.b, metrics.error().message));
-  const ImageMetrics &m = *metrics;
+  const ImageMetrics &m = report.metrics;
 
   const bool gate = o.maxErrorOption->count() > 0;
-  // A NaN or Inf pixel has no error to compare against the limit, and a gate that passed it would
-  // let a broken render through.
-  const bool passed = !gate || (m.maxAbs <= o.maxError && m.nonFinite == 0);
+  if (gate) applyMaxError(report, o.maxError);
+  const bool passed = report.withinMaxError;
   if (o.json)
-    printJson(o, *a, m, coverageFrom, gate, passed);
+    std::printf("%s\n", compareJson(report).dump(2).c_str());
   else
-    printText(o, *a, m, coverageFrom);
+    printText(o, *a, m, report.coverageFrom);
 
   if (!o.heatmap.empty()) {
     const double scale = o.heatmapMaxOption->count() ? o.heatmapMax : gate ? o.maxError : m.maxAbs;

@@ -13,6 +13,7 @@
 #include "io/scene_overrides.h"
 #include "render/features.h"
 #include "render/gpu_session.h"
+#include "render/output_limits.h"
 #include "render/render_frame.h"
 
 namespace sl::app {
@@ -79,20 +80,11 @@ void timeFrames(GpuSession &s, const RenderOptions &o, const Scene &scene,
                 (unsigned long long)stats->clippingPrimitives);
 }
 
-// The device's limits on the output: image size and sample count.
-Result<void> checkDeviceLimits(const GpuContext &c, const RenderOptions &o, const Scene &scene) {
-  const std::uint32_t maxDim = c.properties.limits.maxImageDimension2D;
-  if (scene.output.width > maxDim || scene.output.height > maxDim)
-    return Error{fmt::format("{}: output {}x{} exceeds the device's maximum image size {}", o.scene,
-                             scene.output.width, scene.output.height, maxDim)};
-  if (Result<void> ok = checkSampleCount(c, scene.output.samples); !ok) {
-    const std::string define = overrideSetting(o.overrides, "output.samples");
-    const std::string origin = o.samples > 0    ? std::string("--samples")
-                               : define.empty() ? o.scene + ": output.samples"
-                                                : define + ": " + o.scene + ": output.samples";
-    return Error{fmt::format("{}: {}", origin, ok.error().message)};
-  }
-  return {};
+// What set output.samples, as the device-limit message names it (render/output_limits.h).
+std::string samplesOrigin(const RenderOptions &o) {
+  if (o.samples > 0) return "--samples";
+  const std::string define = overrideSetting(o.overrides, "output.samples");
+  return (define.empty() ? "" : define + ": ") + o.scene + ": output.samples";
 }
 
 int runRender(const RenderOptions &o) {
@@ -111,7 +103,7 @@ int runRender(const RenderOptions &o) {
   GpuSession s;
   if (Result<void> ok = startSession(s, contextOptions(o.device)); !ok)
     return fail(ok.error().message);
-  if (Result<void> ok = checkDeviceLimits(s.context, o, scene); !ok)
+  if (Result<void> ok = checkOutputLimits(s.context, scene.output, o.scene, samplesOrigin(o)); !ok)
     return fail(ok.error().message);
   useScene(s, scene);
   const bool floatOutput = isFloatImageFormat(o.output);

@@ -80,28 +80,8 @@ private:
 // last job's, kept so that the next job can be compared with it (render/scene_reuse.h).
 struct BatchGpu {
   GpuSession session;
-  std::optional<Scene> scene; // what session.scene was uploaded from, refreshed for the last job
-  std::size_t uploads = 0, reuses = 0;
+  SharedUpload upload; // what session.scene was uploaded from, refreshed for the last job
 };
-
-// Makes the session's GpuScene serve `scene`: uploads it, unless the upload for the previous job
-// serves it (the same scene apart from the camera, size, samples, lights with the same shadow
-// layout, or material values the draws carry). Returns the scene, now held by `gpu`.
-Scene &useJobScene(BatchGpu &gpu, Scene scene) {
-  SceneReuse reuse = SceneReuse::None;
-  if (gpu.scene && gpu.session.scene.descriptorPool)
-    reuse = sceneReuse(std::move(*gpu.scene), scene);
-  if (reuse == SceneReuse::None) {
-    gpu.scene.reset(); // freed before the upload, not after
-    useScene(gpu.session, scene);
-    ++gpu.uploads;
-  } else {
-    if (reuse == SceneReuse::Materials) refreshMaterials(gpu.session.scene, scene);
-    ++gpu.reuses;
-  }
-  gpu.scene = std::move(scene);
-  return *gpu.scene;
-}
 
 ColorFormat targetFormat(const fs::path &output, bool linear) {
   if (isFloatImageFormat(output)) return ColorFormat::Float32;
@@ -239,7 +219,8 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
   const LoadOptions load{run.options.assetRoot.empty() ? spec.assetRoot : run.options.assetRoot,
                          run.options.overrides};
   // Another file's scene cannot share the upload: free it before this one loads (memory only).
-  if (run.gpu.scene && run.gpu.scene->source != spec.scene) run.gpu.scene.reset();
+  std::optional<Scene> &uploaded = run.gpu.upload.scene;
+  if (uploaded && uploaded->source != spec.scene) uploaded.reset();
   Result<JobScene> prepared = prepareJobScene(run.file, spec, load);
   if (!prepared) return prepared.error();
   JobScene &js = *prepared;
@@ -268,7 +249,8 @@ Result<void> renderJob(Run &run, std::size_t slot, WorkerPool &pool) {
                  fileError(spec.scene, "output.samples", ok.error().message).message};
   }
 
-  Scene &scene = useJobScene(run.gpu, std::move(js.scene)); // once for all its frames
+  // Once for all its frames.
+  Scene &scene = useSharedScene(run.gpu.session, run.gpu.upload, std::move(js.scene));
   for (std::size_t i : job.todo) {
     if (run.stopRequested()) break;
     const WorkItem &item = run.items[i];
@@ -327,8 +309,8 @@ void finishReport(Run &run) {
   r.pipelineCacheHits =
       std::size_t(std::count_if(gpu.renderer.creations.begin(), gpu.renderer.creations.end(),
                                 [](const PipelineCreation &c) { return c.cacheHit; }));
-  r.sceneUploads = run.gpu.uploads;
-  r.sceneReuses = run.gpu.reuses;
+  r.sceneUploads = run.gpu.upload.uploads;
+  r.sceneReuses = run.gpu.upload.reuses;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   r.peakMemoryMiB = double(usage.ru_maxrss) / 1024.0; // KiB on Linux

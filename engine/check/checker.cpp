@@ -505,4 +505,15 @@ const HardCase *findHardCase(std::string_view fileName) {
   return nullptr;
 }
 
+CheckOptions checkOptionsFor(const HardCase *hardCase, const Scene &scene,
+                             std::optional<ShadingMethod> only, std::optional<float> tolerance) {
+  CheckOptions options = hardCase ? hardCase->options : defaultCheckOptions(scene);
+  if (only) options.methods = {*only};
+  if (tolerance) {
+    options.tolerance = *tolerance;
+    options.addPowTolerance = false;
+  }
+  return options;
+}
+
 } // namespace sl

@@ -202,5 +202,10 @@ inline constexpr double kTextureMismatchFraction = 0.01;
 CheckOptions defaultCheckOptions(const Scene &scene);
 // The settings for a scene file by its file name (the path's last component), or null.
 const HardCase *findHardCase(std::string_view fileName);
+// What `check` (and the Python module's check) uses for the scene at `path`: its hard case's
+// options, else defaultCheckOptions; only the method `only` when given; `tolerance` in place of
+// the tolerance and its pow term when given.
+CheckOptions checkOptionsFor(const HardCase *hardCase, const Scene &scene,
+                             std::optional<ShadingMethod> only, std::optional<float> tolerance);
 
 } // namespace sl

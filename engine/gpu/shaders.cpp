@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <dlfcn.h>
+
 #include <fmt/format.h>
 
 #include "gpu/vk_check.h"
@@ -15,17 +17,30 @@ std::filesystem::path executableDirectory() {
   return ec ? std::filesystem::current_path() : exe.parent_path();
 }
 
+std::filesystem::path codeDirectory() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void *>(&codeDirectory), &info) == 0 || !info.dli_fname ||
+      !*info.dli_fname)
+    return executableDirectory();
+  std::error_code ec;
+  const std::filesystem::path file = std::filesystem::canonical(info.dli_fname, ec);
+  return ec ? executableDirectory() : file.parent_path();
+}
+
 Result<std::filesystem::path> findShaderDirectory() {
   std::vector<std::filesystem::path> candidates;
   if (const char *env = std::getenv("SHADELAB_SHADER_DIR")) candidates.emplace_back(env);
-  const std::filesystem::path exeDir = executableDirectory();
+  // A shared object that holds the engine (the Python module) carries its SPIR-V beside it, and
+  // looks there first: the executable is then the Python interpreter.
+  const std::filesystem::path exeDir = executableDirectory(), codeDir = codeDirectory();
+  if (codeDir != exeDir) candidates.push_back(codeDir / "shaders");
   candidates.push_back(exeDir / "shaders");
   candidates.push_back(exeDir / ".." / "share" / "shadelab" / "shaders");
   for (const auto &dir : candidates)
     if (std::filesystem::exists(dir / "phong.frag.spv")) return dir;
   return Error{fmt::format(
       "cannot find the compiled shaders (looked in {}/shaders; set SHADELAB_SHADER_DIR)",
-      exeDir.string())};
+      codeDir.string())};
 }
 
 Result<std::vector<std::uint32_t>> loadSpirv(const std::filesystem::path &file) {

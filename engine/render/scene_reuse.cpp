@@ -47,4 +47,20 @@ void refreshMaterials(GpuScene &s, const Scene &scene) {
   }
 }
 
+Scene &useSharedScene(GpuSession &session, SharedUpload &shared, Scene scene) {
+  SceneReuse reuse = SceneReuse::None;
+  if (shared.scene && session.scene.descriptorPool)
+    reuse = sceneReuse(std::move(*shared.scene), scene);
+  if (reuse == SceneReuse::None) {
+    shared.scene.reset(); // freed before the upload, not after
+    useScene(session, scene);
+    ++shared.uploads;
+  } else {
+    if (reuse == SceneReuse::Materials) refreshMaterials(session.scene, scene);
+    ++shared.reuses;
+  }
+  shared.scene = std::move(scene);
+  return *shared.scene;
+}
+
 } // namespace sl

@@ -4,7 +4,11 @@
 // every field (Scene::operator==) except those uploadScene does not read, which are replaced by
 // the next scene's first. So a field added to Scene later, or newly read by uploadScene, is
 // compared too: a difference in it costs an upload, never a stale one.
+#include <cstddef>
+#include <optional>
+
 #include "render/gpu_scene.h"
+#include "render/gpu_session.h"
 #include "scene/scene.h"
 
 namespace sl {
@@ -26,5 +30,17 @@ SceneReuse sceneReuse(Scene uploaded, const Scene &next);
 
 // Every draw's packed material and specular model from `scene`'s materials (SceneReuse::Materials).
 void refreshMaterials(GpuScene &s, const Scene &scene);
+
+// A session's upload shared by the scenes rendered one after another: a batch's jobs, the frames
+// of the Python module's Renderer (python/).
+struct SharedUpload {
+  std::optional<Scene> scene; // what the session's GpuScene was uploaded from
+  std::size_t uploads = 0, reuses = 0;
+};
+
+// Makes the session's GpuScene serve `scene`: uploads it, unless the upload of shared.scene serves
+// it (sceneReuse: the same scene apart from the camera, size, samples, lights with the same shadow
+// layout, or material values the draws carry). Returns the scene, now held by `shared`.
+Scene &useSharedScene(GpuSession &session, SharedUpload &shared, Scene scene);
 
 } // namespace sl

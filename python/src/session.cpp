@@ -45,7 +45,6 @@ void openSession(Session &s, SceneInput input, RenderSettings settings) {
 
 ImageF renderSession(Session &s, const std::vector<std::string> &overrides,
                      std::optional<ShadingMethod> shading) {
-  if (s.closed) throw std::runtime_error("the Renderer is closed");
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> all = s.settings.overrides;
   all.insert(all.end(), overrides.begin(), overrides.end());
@@ -54,9 +53,11 @@ ImageF renderSession(Session &s, const std::vector<std::string> &overrides,
   {
     pyb::gil_scoped_release unlocked;
     std::lock_guard lock(s.mutex);
+    // Checked under the lock: another thread may have closed the session meanwhile.
+    if (s.closed) ok = Error{"the Renderer is closed"};
     Result<Scene> scene =
         overrides.empty() ? Result<Scene>(s.scene) : loadInput(s.input, s.settings, all);
-    if (!scene) ok = scene.error();
+    if (ok && !scene) ok = scene.error();
     if (ok)
       ok = checkOutputLimits(s.gpu.context, scene->output, s.input.name, samplesOrigin(s, all));
     if (ok) {
@@ -68,6 +69,7 @@ ImageF renderSession(Session &s, const std::vector<std::string> &overrides,
       image = readbackImage(s.gpu.target);
     }
   }
+  if (!ok && s.closed) throw std::runtime_error(ok.error().message);
   orRaise(ok);
   s.callMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -76,11 +78,11 @@ ImageF renderSession(Session &s, const std::vector<std::string> &overrides,
 }
 
 void closeSession(Session &s) {
-  if (s.closed) return;
-  s.closed = true;
   {
     pyb::gil_scoped_release unlocked;
     std::lock_guard lock(s.mutex);
+    if (s.closed) return;
+    s.closed = true;
     s.upload = {};
     endSession(s.gpu);
   }

@@ -127,7 +127,11 @@ PYBIND11_MODULE(_shadelab, m) {
         "pipeline]}.");
   m.def(
       "read_image",
-      [](const pyb::handle &path) { return toArray(std::move(imageArgument(path, "path").image)); },
+      [](const pyb::handle &path) {
+        if (!pyb::isinstance<pyb::str>(path) && !pyb::hasattr(path, "__fspath__"))
+          throw pyb::type_error("path: expected a str or os.PathLike");
+        return toArray(std::move(imageArgument(path, "path").image));
+      },
       "path"_a, "An image file as a float32 (H, W, 4) array, read as `compare` reads it.");
 }
 

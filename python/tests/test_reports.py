@@ -18,6 +18,8 @@ def test_reference_is_the_cli_exr_bit_for_bit(out, spp):
     assert status == 0, err
     image = shadelab.reference(DEFAULT_SCENE, spp=spp, size=SMALL)
     assert np.array_equal(image.view(np.uint32), read_exr(path).view(np.uint32))
+    # The module's reader (the engine's) reads what OpenImageIO's bindings read.
+    assert np.array_equal(shadelab.read_image(path).view(np.uint32), read_exr(path).view(np.uint32))
 
 
 def test_reference_rejects_what_the_cli_rejects():

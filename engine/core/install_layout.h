@@ -13,6 +13,10 @@ namespace sl {
 // The folder of the running executable (/proc/self/exe); the working directory if unreadable.
 std::filesystem::path executableDirectory();
 
+// The folder of the file that holds this code: the executable, or the shared object the engine
+// was linked into (dladdr; the Python module); executableDirectory() when that cannot be told.
+std::filesystem::path codeDirectory();
+
 // PREFIX/share/shadelab as seen from the running executable, whether or not it exists (in the
 // build tree it does not).
 std::filesystem::path installedDataDirectory();

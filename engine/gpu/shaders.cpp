@@ -15,6 +15,10 @@ Result<std::filesystem::path> findShaderDirectory() {
   const std::filesystem::path installed = installedDataDirectory() / "shaders";
   std::vector<std::filesystem::path> candidates;
   if (const char *env = std::getenv("SHADELAB_SHADER_DIR")) candidates.emplace_back(env);
+  // A shared object that holds the engine (the Python module) carries its SPIR-V beside it, and
+  // looks there first: the executable is then the Python interpreter.
+  const std::filesystem::path codeDir = codeDirectory();
+  if (codeDir != executableDirectory()) candidates.push_back(codeDir / "shaders");
   candidates.push_back(built);
   candidates.push_back(installed);
   for (const auto &dir : candidates)

@@ -1,8 +1,9 @@
 #pragma once
 // SPIR-V files are built into bin/shaders beside the executables (cmake/CompileShaders.cmake),
 // installed into share/shadelab/shaders (cmake/Install.cmake), and found relative to the running
-// executable, never the working directory (core/install_layout.h). Search order:
-// $SHADELAB_SHADER_DIR, <exe dir>/shaders, <exe dir>/../share/shadelab/shaders.
+// code, never the working directory (core/install_layout.h). Search order: $SHADELAB_SHADER_DIR;
+// <dir>/shaders of the shared object the engine is linked into, when that is not the executable
+// (the Python module, python/); <exe dir>/shaders; <exe dir>/../share/shadelab/shaders.
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -205,11 +205,18 @@ std::set<std::string> packagesOfNeededLibraries(const fs::path &exe) {
     const auto open = line.find("Shared library: [");
     if (open == std::string::npos) continue;
     const std::string soname = line.substr(open + 17, line.find(']', open) - open - 17);
-    const auto at = ldd.find(soname + " => ");
-    EXPECT_NE(at, std::string::npos) << soname << " not in ldd's output:\n" << ldd;
-    if (at == std::string::npos) continue;
-    const auto from = at + soname.size() + 4;
-    const fs::path located = ldd.substr(from, ldd.find(' ', from) - from);
+    // ldd prints "soname => /path (address)", except for the dynamic loader (NEEDED when the
+    // binary uses one of its symbols, e.g. dladdr's), which it prints as "/path (address)".
+    fs::path located;
+    if (const auto at = ldd.find(soname + " => "); at != std::string::npos) {
+      const auto from = at + soname.size() + 4;
+      located = ldd.substr(from, ldd.find(' ', from) - from);
+    } else if (const auto at = ldd.find("/" + soname + " ("); at != std::string::npos) {
+      const auto from = ldd.rfind('\t', at) + 1;
+      located = ldd.substr(from, at + 1 + soname.size() - from);
+    }
+    EXPECT_FALSE(located.empty()) << soname << " not in ldd's output:\n" << ldd;
+    if (located.empty()) continue;
     std::string owner;
     for (const fs::path &p : {located, fs::canonical(located),
                               fs::path("/") / fs::canonical(located).lexically_relative("/usr")}) {

@@ -173,7 +173,9 @@ TEST(LightReach, EachSkippedLightChangesAChannelByLessThanEpsilon) {
     const dvec3 exact = header(lights, m, p, n, eye), cut = header(lights, m, p, n, eye, epsilon);
     for (int c = 0; c < 3; ++c) {
       EXPECT_LE(std::abs(exact[c] - cut[c]), epsilon * skipped + 1e-6) << "trial " << trial;
-      if (skipped == 0) EXPECT_NEAR(exact[c], cut[c], 1e-12) << "trial " << trial;
+      if (skipped == 0) {
+        EXPECT_NEAR(exact[c], cut[c], 1e-12) << "trial " << trial;
+      }
     }
     if (skipped > 0 && exact != cut) ++skippedSomewhere;
   }

@@ -14,8 +14,14 @@ include(GNUInstallDirs)
 set(SHADELAB_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/shadelab)
 file(RELATIVE_PATH SHADELAB_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/shadelab)
+# Every folder that compiles the file needs the definition: the engine, and the fuzzers, which
+# compile the file-reading layers' sources again with their own flags (fuzz/CMakeLists.txt).
+set(install_layout_dirs ${PROJECT_SOURCE_DIR}/engine)
+if(SHADELAB_FUZZ)
+  list(APPEND install_layout_dirs ${PROJECT_SOURCE_DIR}/fuzz)
+endif()
 set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/core/install_layout.cpp
-  DIRECTORY ${PROJECT_SOURCE_DIR}/engine
+  DIRECTORY ${install_layout_dirs}
   PROPERTIES COMPILE_DEFINITIONS "SHADELAB_DATA_FROM_BIN=\"${SHADELAB_DATA_FROM_BIN}\"")
 
 install(TARGETS shadelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

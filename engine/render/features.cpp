@@ -9,13 +9,11 @@ namespace sl {
 SceneFeatures deriveFeatures(const Scene &scene, std::optional<ShadingMethod> override) {
   SceneFeatures f;
   f.lights = countLights(scene);
-  for (const Light &l : scene.lights)
-    if ((l.type == LightType::Point || l.type == LightType::Spot) &&
-        !(l.attenuation == glm::vec3(1.0f, 0.0f, 0.0f)))
-      ++f.attenuatedLights;
-  for (const Light &l : scene.lights)
-    if ((l.type == LightType::Point || l.type == LightType::Spot) && l.range > 0.0f)
-      ++f.rangedLights;
+  for (const Light &l : scene.lights) {
+    if (l.type != LightType::Point && l.type != LightType::Spot) continue;
+    if (!(l.attenuation == glm::vec3(1.0f, 0.0f, 0.0f))) ++f.attenuatedLights;
+    if (l.range > 0.0f) ++f.rangedLights;
+  }
   f.lightThreshold = scene.output.lightThreshold;
   for (const Object &o : scene.objects) {
     ++f.objects[std::size_t(effectiveShading(scene, o, override))];

@@ -18,6 +18,13 @@ PipelineKind kindFor(const DrawItem &d, const FrameOptions &o) {
   return toPipelineKind(o.shading.value_or(d.method));
 }
 
+// What the frame's lights compile into every lit pipeline, worked out once per frame (not per
+// draw): the counts per type, and whether ranges or the threshold are in (kSpecLightReach).
+struct FrameLights {
+  LightCounts counts;
+  bool reach = false;
+};
+
 // Whether the draw's material raises α with pow at run time (FrameOptions).
 bool shininessAtRunTime(const DrawItem &d, const Scene &scene, const FrameOptions &o) {
   if (o.shininessAtRunTime) return true;
@@ -31,12 +38,12 @@ bool eightBitTarget(VkFormat format) {
   return format == VK_FORMAT_R8G8B8A8_SRGB || format == VK_FORMAT_R8G8B8A8_UNORM;
 }
 
-PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightCounts &lights,
+PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const FrameLights &lights,
                               const Scene &scene, const GpuScene &s, const FrameOptions &o,
                               VkFormat format, std::uint32_t samples) {
   const bool environment = scene.environment.enabled && gpu::materialHasEffects(d.material);
   return {.kind = kind,
-          .lights = lights,
+          .lights = lights.counts,
           .specular = d.specular,
           .colorFormat = format,
           .naive = o.naive,
@@ -52,7 +59,7 @@ PipelineVariantKey variantFor(const DrawItem &d, PipelineKind kind, const LightC
                            ? gpu::kShininessAtRunTime
                            : shading::compiledShininess(gpu::materialShininess(d.material)),
           .display = displayCurve(scene.output, !eightBitTarget(format)),
-          .reach = kind != PipelineKind::Constant && usesLightReach(scene)};
+          .reach = kind != PipelineKind::Constant && lights.reach};
 }
 
 // Every object's depth from each shadow view, into that view's layer of the shadow-map array.
@@ -118,7 +125,7 @@ void recordShadowPass(Renderer &r, const GpuScene &s, VkCommandBuffer cmd) {
 }
 
 void recordFlatPass(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
-                    const LightCounts &lights, const FrameOptions &o) {
+                    const FrameLights &lights, const FrameOptions &o) {
   bool any = false;
   VkPipeline bound = VK_NULL_HANDLE;
   VkDescriptorSet boundTexture = VK_NULL_HANDLE;
@@ -204,7 +211,7 @@ void beginMainRendering(VkCommandBuffer cmd, const OffscreenTarget &target,
 
 // Every object with its pipeline variant, binding pipelines and texture sets only when they change.
 void recordObjectDraws(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
-                       const LightCounts &lights, const FrameOptions &o,
+                       const FrameLights &lights, const FrameOptions &o,
                        const OffscreenTarget &target) {
   if (!s.draws.empty()) {
     const VkDeviceSize zero = 0;
@@ -255,7 +262,7 @@ void recordSky(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuff
 
 // The main pass: every object, then the sky where nothing was drawn, into the target.
 void recordMainPass(Renderer &r, const GpuScene &s, const Scene &scene, VkCommandBuffer cmd,
-                    const LightCounts &lights, const FrameOptions &o,
+                    const FrameLights &lights, const FrameOptions &o,
                     const OffscreenTarget &target) {
   prepareTarget(cmd, target);
   // The clear colour goes through the same transform as what the pipelines draw.
@@ -278,7 +285,7 @@ FrameTiming renderFrame(Renderer &r, GpuScene &s, const Scene &scene, OffscreenT
     for (std::string &w : sceneWarnings(scene, o.shading)) log::warnOnce(std::move(w));
   const GpuContext &c = *r.context;
   const auto t0 = std::chrono::steady_clock::now();
-  const LightCounts lights = countLights(scene);
+  const FrameLights lights{countLights(scene), usesLightReach(scene)};
   VkCommandBuffer cmd = beginFrame(c, r.frame);
   // The previous frame has completed (beginFrame waited), so the uniform block is free to rewrite.
   updateFrame(s, scene, float(target.extent.width) / float(target.extent.height));
